@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(guidesim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GUIDESIM_WERROR "Treat warnings as errors" OFF)
+option(GUIDESIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GUIDESIM_TESTS "Build the tests" ON)
+option(GUIDESIM_BENCHMARKS "Build the benchmarks" ON)
+
+# Warnings on for our own code only (added per target through guidesim_warnings).
+add_library(guidesim_warnings INTERFACE)
+target_compile_options(guidesim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion
+  -Wno-sign-conversion)
+if(GUIDESIM_WERROR)
+  target_compile_options(guidesim_warnings INTERFACE -Werror)
+endif()
+if(GUIDESIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Link only OSMesa: linking libGL next to it breaks GL silently (deps-probe.md).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Version string baked into the binary.
+configure_file(lib/core/version.h.in ${CMAKE_BINARY_DIR}/generated/guidesim/version.h @ONLY)
+
+# lib/ modules, one-way dependencies from top to bottom:
+#   core -> math -> io -> scene -> sim -> render -> app
+add_subdirectory(lib/core)
+add_subdirectory(lib/math)
+add_subdirectory(lib/io)
+add_subdirectory(lib/scene)
+add_subdirectory(lib/sim)
+add_subdirectory(lib/render)
+add_subdirectory(app)
+
+if(GUIDESIM_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(GUIDESIM_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
+endif()

@@ -1,0 +1,252 @@
+#include "app/commands.h"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/atomic_file.h"
+#include "io/png.h"
+#include "render/renderer.h"
+#include "scene/loader.h"
+#include "sim/frames.h"
+#include "sim/mass.h"
+#include "sim/telemetry.h"
+#include "sim/world.h"
+
+namespace guidesim {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Loads the scene; on errors prints them all to stderr and returns nullopt.
+std::optional<Model> LoadOrReport(const std::string& path) {
+  LoadResult r = LoadScene(path);
+  if (!r.model) {
+    std::cerr << r.diagnostics.Format();
+    return std::nullopt;
+  }
+  return std::move(r.model);
+}
+
+// Timesteps needed to reach the end of the animation: the first step count whose time is at
+// or past `duration` (the last frame's time is never later than that).
+std::int64_t StepCount(const Model& m) {
+  return static_cast<std::int64_t>(std::ceil(m.duration / m.timestep - 1e-9));
+}
+
+const char* ShapeName(ShapeKind k) {
+  switch (k) {
+    case ShapeKind::kSphere: return "sphere";
+    case ShapeKind::kBox: return "box";
+    case ShapeKind::kCapsule: return "capsule";
+    case ShapeKind::kCylinder: return "cylinder";
+    case ShapeKind::kPlane: return "plane";
+    case ShapeKind::kMesh: return "mesh";
+    case ShapeKind::kCompound: return "compound";
+  }
+  return "?";
+}
+
+std::string Num(double v) {
+  std::string s;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  s = buf;
+  return s;
+}
+
+std::string Vec(const Vec3& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
+
+// "A:B" -> first, last; both within [0, count).
+bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
+                     std::string* error) {
+  const size_t colon = text.find(':');
+  auto parse = [](std::string_view s, int* out) {
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return r.ec == std::errc() && r.ptr == s.data() + s.size() && !s.empty();
+  };
+  if (colon == std::string::npos || !parse(std::string_view(text).substr(0, colon), first) ||
+      !parse(std::string_view(text).substr(colon + 1), last)) {
+    *error = "--frames: expected A:B with whole numbers, got '" + text + "'";
+    return false;
+  }
+  if (*first < 0 || *first > *last || *last >= count) {
+    *error = "--frames: " + text + " is outside the scene's frames 0:" + std::to_string(count - 1) +
+             " (A <= B required)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int RunCheck(const CheckArgs& args) {
+  const std::optional<Model> model = LoadOrReport(args.scene);
+  if (!model) return kExitUsage;
+  const Model& m = *model;
+  std::cout << "scene: " << m.name << " (" << m.file << ") is valid\n";
+  std::cout << "duration: " << Num(m.duration) << " s, timestep " << Num(m.timestep) << " s x "
+            << m.substeps << " substeps, " << StepCount(m) << " steps\n";
+  std::cout << "frames: " << m.FrameCount() << " (0:" << m.FrameCount() - 1 << ") at "
+            << Num(m.fps) << " fps, " << m.render.width << "x" << m.render.height << ", "
+            << m.render.samples << "x multisampling\n";
+  std::cout << "bodies: " << m.bodies.size() << "\n";
+  int actuators = 0;
+  for (const Body& b : m.bodies) {
+    std::cout << "  " << b.name << ": " << (b.is_static ? "static " : "dynamic ")
+              << ShapeName(b.shape.kind);
+    if (!b.is_static) {
+      std::cout << ", mass " << Num(BodyMassProperties(b).mass) << " kg";
+    }
+    if (b.shape.kind != ShapeKind::kPlane) std::cout << ", at " << Vec(b.position);
+    std::cout << "\n";
+    actuators += (b.translation ? 1 : 0) + (b.rotation_actuator ? 1 : 0);
+  }
+  std::cout << "actuators: " << actuators << "\n";
+  for (const Body& b : m.bodies) {
+    if (b.translation) {
+      std::cout << "  " << b.name << ": translation, " << b.translation->keys.size()
+                << " keys, max_force " << Num(b.translation->max_force) << " N\n";
+    }
+    if (b.rotation_actuator) {
+      std::cout << "  " << b.name << ": rotation, " << b.rotation_actuator->keys.size()
+                << " keys, max_torque " << Num(b.rotation_actuator->max_torque) << " N m\n";
+    }
+  }
+  std::cout << "joints: " << m.joints.size() << "\n";
+  for (const Joint& j : m.joints) {
+    const char* type = j.type == JointType::kHinge ? "hinge" : j.type == JointType::kBall ? "ball" : "fixed";
+    std::cout << "  " << type << ": " << m.bodies[static_cast<size_t>(j.bodies[0])].name << " - "
+              << m.bodies[static_cast<size_t>(j.bodies[1])].name << "\n";
+  }
+  return kExitOk;
+}
+
+int RunSimulate(const SimulateArgs& args) {
+  const std::optional<Model> model = LoadOrReport(args.scene);
+  if (!model) return kExitUsage;
+  std::optional<AtomicFile> csv;
+  if (!args.csv.empty()) {
+    csv.emplace(args.csv);
+    if (std::string e = csv->Open(); !e.empty()) {
+      std::cerr << "guidesim: error: " << e << "\n";
+      return kExitFailure;
+    }
+  }
+  World world(*model);
+  std::string rows;
+  auto flush_rows = [&]() -> bool {
+    if (!csv) return true;
+    const bool ok = std::fwrite(rows.data(), 1, rows.size(), csv->file()) == rows.size();
+    rows.clear();
+    return ok;
+  };
+  if (csv) {
+    rows = TelemetryHeader();
+    rows += '\n';
+    AppendTelemetryRows(world, &rows);
+  }
+  const std::int64_t steps = StepCount(*model);
+  const auto t0 = Clock::now();
+  for (std::int64_t s = 0; s < steps; ++s) {
+    world.Step();
+    if (csv) {
+      AppendTelemetryRows(world, &rows);
+      if (rows.size() > (1u << 20) && !flush_rows()) break;
+    }
+  }
+  const double wall = SecondsSince(t0);
+  if (csv) {
+    if (!flush_rows()) {
+      std::cerr << "guidesim: error: cannot write '" << args.csv << "': " << std::strerror(errno)
+                << "\n";
+      return kExitFailure;
+    }
+    if (std::string e = csv->Commit(); !e.empty()) {
+      std::cerr << "guidesim: error: " << e << "\n";
+      return kExitFailure;
+    }
+  }
+  if (args.stats) {
+    char line[256];
+    std::snprintf(line, sizeof line, "stats: steps=%lld wall_s=%.6f ms_per_step=%.6f contacts_max=%d",
+                  static_cast<long long>(steps), wall,
+                  steps > 0 ? 1000.0 * wall / static_cast<double>(steps) : 0.0, 0);
+    std::cout << line << "\n";
+  }
+  return kExitOk;
+}
+
+int RunRender(const RenderArgs& args) {
+  const std::optional<Model> model = LoadOrReport(args.scene);
+  if (!model) return kExitUsage;
+  const Model& m = *model;
+  int first = 0, last = m.FrameCount() - 1;
+  if (!args.frames.empty()) {
+    std::string error;
+    if (!ParseFrameRange(args.frames, m.FrameCount(), &first, &last, &error)) {
+      std::cerr << "guidesim render: error: " << error << "\n";
+      return kExitUsage;
+    }
+  }
+  RenderOptions options = RenderOptions::FromModel(m);
+  if (args.width) options.width = *args.width;
+  if (args.height) options.height = *args.height;
+  if (args.samples) options.samples = *args.samples;
+
+  // The output folder must exist and be writable before any work is done.
+  const fs::path dir = args.output.empty() ? fs::path("out") / m.name : fs::path(args.output);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "guidesim render: error: cannot create output folder '" << dir.string()
+              << "': " << ec.message() << "\n";
+    return kExitFailure;
+  }
+  {
+    AtomicFile probe((dir / ".guidesim-write-test").string());
+    if (std::string e = probe.Open(); !e.empty()) {
+      std::cerr << "guidesim render: error: output folder '" << dir.string()
+                << "' is not writable: " << e << "\n";
+      return kExitFailure;
+    }
+  }
+
+  std::string error;
+  std::unique_ptr<Renderer> renderer = Renderer::Create(m, options, &error);
+  if (!renderer) {
+    std::cerr << "guidesim render: error: " << error << "\n";
+    return kExitFailure;
+  }
+  World world(m);
+  Image image;
+  int written = 0;
+  const auto t0 = Clock::now();
+  const bool ok = RunFrames(world, first, last, [&](int i, const std::vector<BodyPose>& poses) {
+    if (!renderer->Render(poses, &image, &error)) return false;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    error = WritePng((dir / name).string(), image);
+    if (!error.empty()) return false;
+    ++written;
+    return true;
+  });
+  if (!ok) {
+    std::cerr << "guidesim render: error: " << error << "\n";
+    return kExitFailure;
+  }
+  const double wall = SecondsSince(t0);
+  std::printf("wrote %d frames (frame_%05d.png .. frame_%05d.png) to %s in %.2f s (%.2f fps)\n",
+              written, first, last, dir.string().c_str(), wall, wall > 0 ? written / wall : 0.0);
+  return kExitOk;
+}
+
+}  // namespace guidesim

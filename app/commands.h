@@ -1,0 +1,33 @@
+#pragma once
+// The guidesim subcommands. Each returns the process exit status.
+#include <optional>
+#include <string>
+
+namespace guidesim {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // runtime failure (unwritable output, GL error, ...)
+inline constexpr int kExitUsage = 2;    // bad input: scene errors, usage mistakes
+
+struct CheckArgs {
+  std::string scene;
+};
+
+struct SimulateArgs {
+  std::string scene;
+  std::string csv;
+  bool stats = false;
+};
+
+struct RenderArgs {
+  std::string scene;
+  std::string output;
+  std::string frames;            // "A:B"
+  std::optional<int> width, height, samples;
+};
+
+int RunCheck(const CheckArgs& args);
+int RunSimulate(const SimulateArgs& args);
+int RunRender(const RenderArgs& args);
+
+}  // namespace guidesim

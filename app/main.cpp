@@ -1,0 +1,66 @@
+// guidesim: guided physically-based animation (Lamouret, Gascuel & Gascuel).
+//   guidesim check SCENE        validate and summarise a scene
+//   guidesim simulate SCENE     run the simulation; telemetry CSV and stats
+//   guidesim render SCENE       simulate and write the PNG frame sequence
+// Exit status: 0 success, 1 runtime failure, 2 bad input or usage.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "app/commands.h"
+#include "guidesim/version.h"
+
+int main(int argc, char** argv) {
+  using namespace guidesim;
+  CLI::App app{"guidesim: guided physically-based animation, rendered offscreen to PNG frames",
+               "guidesim"};
+  app.set_version_flag("--version", std::string("guidesim ") + kVersion);
+  app.require_subcommand(1);
+
+  CheckArgs check;
+  CLI::App* check_cmd = app.add_subcommand(
+      "check", "Validate a scene and print its bodies, actuators, joints, frames and duration");
+  check_cmd->add_option("scene", check.scene, "Scene file (YAML, format v1)")->required();
+
+  SimulateArgs sim;
+  CLI::App* sim_cmd =
+      app.add_subcommand("simulate", "Run the simulation without rendering; write telemetry");
+  sim_cmd->add_option("scene", sim.scene, "Scene file (YAML, format v1)")->required();
+  sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
+  sim_cmd->add_flag("--stats", sim.stats,
+                    "Print 'stats: steps=N wall_s=X ms_per_step=Y contacts_max=Z' at the end");
+
+  RenderArgs render;
+  CLI::App* render_cmd =
+      app.add_subcommand("render", "Simulate the scene and write its frames as PNG files");
+  render_cmd->add_option("scene", render.scene, "Scene file (YAML, format v1)")->required();
+  render_cmd->add_option("-o,--output", render.output,
+                         "Output folder (default: out/NAME, NAME the scene's name)");
+  render_cmd->add_option("--frames", render.frames,
+                         "Frames A:B to write, inclusive (the simulation still starts at 0)");
+  render_cmd->add_option("--width", render.width, "Frame width in pixels, 16..8192")
+      ->check(CLI::Range(16, 8192));
+  render_cmd->add_option("--height", render.height, "Frame height in pixels, 16..8192")
+      ->check(CLI::Range(16, 8192));
+  render_cmd->add_option("--samples", render.samples, "Multisampling: 1, 2 or 4")
+      ->check(CLI::IsMember({1, 2, 4}));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+
+  if (*check_cmd) return RunCheck(check);
+  if (*sim_cmd) return RunSimulate(sim);
+  if (*render_cmd) return RunRender(render);
+  return kExitUsage;
+}

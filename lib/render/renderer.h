@@ -1,0 +1,44 @@
+#pragma once
+// Offscreen frame renderer: OSMesa (llvmpipe), OpenGL 3.3 core. OSMesa and GL types never
+// leave lib/render.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "math/types.h"
+#include "scene/model.h"
+
+namespace guidesim {
+
+// worldFromBody of one body at the frame's time.
+struct BodyPose {
+  Vec3 position{0, 0, 0};        // world position of the body frame origin (unit: m)
+  Quat rotation = Quat::Identity();
+  bool visible = true;           // false before the body's spawn_time
+};
+
+// Size and quality of the frames; defaults come from the scene's `render` block and the
+// command line may override them.
+struct RenderOptions {
+  int width = 1280;
+  int height = 720;
+  int samples = 4;               // 1, 2 or 4
+  bool shadows = true;
+  static RenderOptions FromModel(const Model& model);
+};
+
+class Renderer {
+ public:
+  // Creates the offscreen context, compiles the shaders and builds a mesh for every body.
+  // Returns null and sets *error on failure. `model` must outlive the renderer.
+  static std::unique_ptr<Renderer> Create(const Model& model, const RenderOptions& options,
+                                          std::string* error);
+  virtual ~Renderer() = default;
+
+  // Draws the scene with the bodies at `poses` (one per Model::bodies entry) into *out
+  // (options.width x options.height, 8-bit sRGB, rows top to bottom).
+  virtual bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) = 0;
+};
+
+}  // namespace guidesim

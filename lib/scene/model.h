@@ -1,0 +1,179 @@
+#pragma once
+// The Model: what the scene file said, validated and with defaults filled in. Immutable
+// once loaded; everything that changes during a run lives in sim::State (MuJoCo's
+// mjModel / mjData split). Units are SI; angles are stored in radians (the file has degrees).
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/diagnostics.h"
+#include "math/types.h"
+
+namespace guidesim {
+
+// An sRGB colour, components in [0, 1] (as written in the file).
+struct Color {
+  double r = 0, g = 0, b = 0;
+};
+
+struct Material {
+  std::string name;              // empty for an inline material
+  Color color{0.8, 0.8, 0.8};    // sRGB base colour
+  double specular = 0.2;         // strength of the specular highlight, [0, 1]
+  double shininess = 32;         // Blinn-Phong exponent, > 0
+  bool checker = false;          // a checkerboard of `color` and `checker_color`
+  Color checker_color{0.6, 0.6, 0.6};
+  double checker_size = 1.0;     // edge of one square (unit: m)
+};
+
+enum class ShapeKind { kSphere, kBox, kCapsule, kCylinder, kPlane, kMesh, kCompound };
+
+struct MeshRef {
+  std::string file;              // path resolved against the scene file's folder
+  Vec3 scale{1, 1, 1};
+  enum class Collision { kHull, kMesh } collision = Collision::kHull;
+};
+
+struct ShapeChild;
+
+struct Shape {
+  ShapeKind kind = ShapeKind::kSphere;
+  double radius = 0;             // sphere, capsule, cylinder (unit: m)
+  Vec3 size{0, 0, 0};            // box: full edge lengths (unit: m)
+  double length = 0;             // capsule: between cap centres; cylinder: height; along local Y (m)
+  Vec3 normal{0, 1, 0};          // plane: unit normal; the half-space n.x <= offset is solid
+  double offset = 0;             // plane (unit: m)
+  MeshRef mesh;                  // mesh
+  std::vector<ShapeChild> children;  // compound
+  FileLoc loc;                   // the shape's node in the file
+};
+
+struct ShapeChild {
+  Shape shape;
+  Vec3 position{0, 0, 0};        // in the body frame (unit: m)
+  Quat rotation = Quat::Identity();  // bodyFromChild
+};
+
+struct TranslationActuator {
+  double max_force = 0;          // |F| <= max_force (unit: N)
+  double alpha = 0.2;            // fraction of the gap closed per timestep, (0, 1]
+  double basic_distance = 0;     // distance kept between body and target (unit: m)
+  bool compensate = true;        // sensor-based compensation of lasting external actions
+  double tension = 0;            // Cardinal spline tension, [0, 1)
+  bool loop = false;
+  std::vector<Vec3> keys;        // world positions the path passes through
+  FileLoc loc;
+};
+
+struct RotationActuator {
+  double max_torque = 0;         // |M| <= max_torque (unit: N m)
+  double alpha = 0.2;
+  double basic_angle = 0;        // (unit: rad)
+  bool compensate = true;
+  bool loop = false;
+  std::string relative_to;       // empty, or a body name
+  int relative_to_index = -1;    // index into Model::bodies, -1 if none
+  std::vector<Quat> keys;        // orientations (worldFromBody, or relative)
+  FileLoc loc;
+};
+
+struct Visual {
+  MeshRef mesh;
+  Vec3 position{0, 0, 0};        // bodyFromVisual translation (unit: m)
+  Quat rotation = Quat::Identity();
+  FileLoc loc;
+};
+
+struct Body {
+  std::string name;
+  bool is_static = false;
+  Shape shape;
+  std::optional<double> mass;    // kg, when given instead of density
+  double density = 1000;         // kg/m^3, used when mass is not given
+  Vec3 position{0, 0, 0};        // world position of the body frame origin (unit: m)
+  Quat rotation = Quat::Identity();  // worldFromBody at t = 0
+  Vec3 velocity{0, 0, 0};        // world (unit: m/s)
+  Vec3 angular_velocity{0, 0, 0};    // world (unit: rad/s)
+  double friction = 0.5;
+  double restitution = 0.2;
+  int material = -1;             // index into Model::materials
+  double spawn_time = 0;         // (unit: s)
+  std::optional<FileLoc> spawn_time_loc;  // set when the file gives spawn_time
+  std::optional<Visual> visual;
+  std::optional<TranslationActuator> translation;
+  std::optional<RotationActuator> rotation_actuator;
+  std::optional<FileLoc> actuators_loc;
+  std::optional<FileLoc> deformable_loc;  // reserved key: rejected until implemented
+  FileLoc loc;
+};
+
+enum class JointType { kHinge, kBall, kFixed };
+
+struct Joint {
+  JointType type = JointType::kHinge;
+  std::array<int, 2> bodies{-1, -1};  // parent, child: indices into Model::bodies
+  std::optional<Vec3> anchor;    // world at t = 0 (unit: m)
+  std::optional<Vec3> axis;      // hinge, world at t = 0, unit
+  std::optional<std::array<double, 2>> limits;  // hinge (unit: rad)
+  std::optional<double> cone;    // ball swing limit (unit: rad)
+  FileLoc loc;
+};
+
+enum class LightType { kAmbient, kDirectional, kPoint };
+
+struct Light {
+  LightType type = LightType::kAmbient;
+  Color color{1, 1, 1};
+  double intensity = 1.0;
+  Vec3 direction{-0.4, -1, -0.3};  // directional: the way the light travels (unit vector)
+  Vec3 position{0, 5, 0};          // point (unit: m)
+  bool shadows = true;             // directional only
+};
+
+enum class Overlay { kPaths, kTargets, kTrails, kForces, kContacts };
+
+struct RenderSettings {
+  int width = 1280;              // pixels, 16..8192
+  int height = 720;
+  int samples = 4;               // 1, 2 or 4
+  Color background_top{0.659, 0.784, 0.910};     // "#a8c8e8"
+  Color background_bottom{0.659, 0.784, 0.910};  // same as top unless a gradient is given
+  bool shadows = true;
+  std::vector<Overlay> overlay;
+  std::optional<FileLoc> overlay_loc;
+};
+
+struct Camera {
+  Vec3 position{0, 3, 12};
+  Vec3 look_at{0, 0, 0};
+  std::string follow;            // empty, or the body to aim at every frame
+  int follow_index = -1;
+  Vec3 up{0, 1, 0};
+  double fov = DegToRad(45);     // vertical field of view (unit: rad)
+};
+
+struct Model {
+  std::string file;              // the scene file as given on the command line
+  std::string name;
+  double duration = 0;           // (unit: s)
+  double timestep = 0.02;        // control step dt of the paper (unit: s)
+  int substeps = 10;             // physics substeps per timestep
+  double fps = 30;
+  Vec3 gravity{0, -9.81, 0};     // (unit: m/s^2)
+  RenderSettings render;
+  Camera camera;
+  std::vector<Light> lights;
+  std::vector<Material> materials;  // named materials first, then inline ones, then the default
+  std::vector<Body> bodies;
+  std::vector<Joint> joints;
+
+  // Frames i = 0 .. floor(duration * fps); frame i shows time i / fps.
+  int FrameCount() const;
+  double FrameTime(int i) const { return i / fps; }
+  // Index of the body called `name`, or -1.
+  int FindBody(const std::string& body_name) const;
+};
+
+}  // namespace guidesim

@@ -1,0 +1,39 @@
+#include "sim/telemetry.h"
+
+#include <charconv>
+
+namespace guidesim {
+
+const char* TelemetryHeader() {
+  return "time,body,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,target_u,tx,ty,tz,path_dist,fx,fy,"
+         "fz,f_sat,ext_fx,ext_fy,ext_fz,target_ru,rot_err,mx,my,mz,m_sat";
+}
+
+void AppendNumber(double value, std::string* out) {
+  if (value == 0) value = 0;  // no "-0"
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, value);
+  out->append(buf, res.ptr);
+}
+
+void AppendTelemetryRows(const World& world, std::string* out) {
+  const State& state = world.state();
+  const Model& model = world.model();
+  for (size_t i = 0; i < state.bodies.size(); ++i) {
+    const BodyState& b = state.bodies[i];
+    AppendNumber(state.time, out);
+    *out += ',';
+    *out += model.bodies[i].name;
+    const Vec3 p = world.OriginPosition(i);
+    for (double v : {p.x(), p.y(), p.z(), b.q.w(), b.q.x(), b.q.y(), b.q.z(), b.v.x(), b.v.y(),
+                     b.v.z(), b.w.x(), b.w.y(), b.w.z()}) {
+      *out += ',';
+      AppendNumber(v, out);
+    }
+    // Guidance columns (target_u .. m_sat): empty for bodies without actuators.
+    out->append(18, ',');
+    *out += '\n';
+  }
+}
+
+}  // namespace guidesim

@@ -1,0 +1,19 @@
+#pragma once
+// Telemetry CSV (scene format v1, "Outputs"): one row per body per control timestep,
+// starting at time = 0. Numbers are written in the shortest form that reads back exactly.
+#include <string>
+
+#include "sim/world.h"
+
+namespace guidesim {
+
+// The header line, exactly as the format specifies (without the newline).
+const char* TelemetryHeader();
+
+// Appends the rows of every body for the world's current state to *out.
+void AppendTelemetryRows(const World& world, std::string* out);
+
+// The shortest decimal text that reads back to exactly `value` (std::to_chars).
+void AppendNumber(double value, std::string* out);
+
+}  // namespace guidesim

@@ -1,0 +1,73 @@
+#pragma once
+// The rigid-body world: the mutable State of a Model, advanced one control timestep at a
+// time by World::Step (the paper's animation step, Figure 2).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "math/types.h"
+#include "scene/model.h"
+#include "sim/mass.h"
+
+namespace guidesim {
+
+// What never changes for a body during a run, derived once from the Model.
+struct RigidInfo {
+  bool is_static = false;
+  double mass = 0;               // (unit: kg); 0 for static bodies
+  double inv_mass = 0;           // (unit: 1/kg); 0 for static bodies
+  Vec3 com_local{0, 0, 0};       // centre of mass in the body frame (unit: m)
+  Mat3 inertia_body = Mat3::Zero();  // about the centre of mass, body axes (kg m^2)
+  Vec3 principal_moments{0, 0, 0};   // eigenvalues of inertia_body (kg m^2)
+  Quat body_from_principal = Quat::Identity();  // principal axes expressed in the body frame
+  bool isotropic = false;        // all principal moments equal (spheres, cubes)
+};
+
+struct BodyState {
+  Vec3 x{0, 0, 0};               // world position of the centre of mass (unit: m)
+  Quat q = Quat::Identity();     // worldFromBody
+  Vec3 v{0, 0, 0};               // linear velocity of the centre of mass, world (unit: m/s)
+  Vec3 w{0, 0, 0};               // angular velocity, world (unit: rad/s)
+};
+
+struct State {
+  std::int64_t substep = 0;      // physics substeps done since t = 0
+  std::int64_t step = 0;         // control timesteps done since t = 0
+  double time = 0;               // substep * h, computed from the count (unit: s)
+  std::vector<BodyState> bodies;
+};
+
+class World {
+ public:
+  explicit World(const Model& model);
+
+  const Model& model() const { return model_; }
+  const State& state() const { return state_; }
+  const RigidInfo& info(size_t body) const { return info_[body]; }
+  double SubstepLength() const { return h_; }
+
+  // World position of body `i`'s frame origin (the CSV's p*): x - R com_local.
+  Vec3 OriginPosition(size_t i) const;
+  Vec3 OriginPosition(size_t i, const BodyState& s) const;
+  // The world angular momentum of body i about its centre of mass: R J R^T w.
+  Vec3 AngularMomentum(size_t i) const;
+  double KineticEnergy(size_t i) const;
+
+  // Called after every physics substep with the states before and after it.
+  using SubstepObserver = std::function<void(const State& before, const State& after)>;
+
+  // One control timestep dt = model.timestep, made of model.substeps physics substeps.
+  void Step(const SubstepObserver& observer = nullptr);
+
+ private:
+  void Substep();
+  void IntegrateLinear(BodyState& b) const;
+  void IntegrateAngular(size_t i, BodyState& b) const;
+
+  const Model& model_;
+  std::vector<RigidInfo> info_;
+  State state_;
+  double h_ = 0;                 // physics substep length (unit: s)
+};
+
+}  // namespace guidesim
