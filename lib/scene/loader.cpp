@@ -1,0 +1,1019 @@
+// The scene file reader: format v1 (docs/scene-format.md), fully validated.
+//
+// Every problem is reported (not just the first), each at the 1-based line and column of the
+// offending value, as `PREFIX: PATH must be ... (got X)` where PREFIX names the item
+// (`body 'ball'`, `bodies[2]`, `lights[0]`, `joints[1]`, `material 'red'`) and PATH the key
+// inside it. Errors are emitted in file order. The Model is returned only when there are none.
+#include "scene/loader.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <system_error>
+
+#include "scene/yaml_reader.h"
+
+namespace guidesim {
+namespace {
+
+using scene_internal::DidYouMean;
+using scene_internal::MapView;
+using scene_internal::Range;
+using scene_internal::Reader;
+using scene_internal::Val;
+
+namespace fs = std::filesystem;
+
+const Vec3 kDefaultLightDirection{-0.4, -1, -0.3};
+
+bool IsValidName(const std::string& s) {
+  if (s.empty()) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+}
+
+// Reads one scene document into a Model.
+class SceneReader {
+ public:
+  SceneReader(Reader& r, Model& model, std::string base_dir)
+      : r_(r), m_(model), base_dir_(std::move(base_dir)) {}
+
+  void Read(const Val& root);
+
+ private:
+  // What a shape may be, given where it is.
+  struct ShapeContext {
+    bool is_static = false;
+    bool type_known = true;  // false when the body's `type` was invalid: skip type checks
+    bool in_compound = false;
+  };
+
+  void ReadRender(const Val& v);
+  void ReadCamera(const Val& v);
+  void ReadLights(const Val& v);
+  void ReadLight(const Val& v);
+  void ReadMaterials(const Val& v);
+  bool ReadMaterialFields(const Val& v, Material& mat);
+  void ReadBodies(const Val& v);
+  void ReadBody(const Val& v, size_t index);
+  bool ReadShape(const Val& v, const ShapeContext& ctx, Shape& out);
+  bool ReadMesh(const Val& v, bool allow_collision, const ShapeContext& ctx, MeshRef& out);
+  bool ReadRotation(const Val& v, Quat& out);
+  void ReadVisual(const Val& v, const FileLoc& key_loc, Body& body);
+  void ReadActuators(const Val& v, Body& body, size_t body_index);
+  void ReadJoints(const Val& v);
+  void ReadJoint(const Val& v);
+  // Index of the body `name`, reporting "names an unknown body" at `v` when there is none.
+  int ResolveBody(const Val& v, const std::string& name);
+
+  // "a and b are given together; give only one" at the later of the two keys.
+  void ErrorTogether(const MapView& map, const MapView::Entry& a, const MapView::Entry& b);
+
+  Reader& r_;
+  Model& m_;
+  std::string base_dir_;
+  std::map<std::string, size_t> material_index_;  // named materials
+  std::map<std::string, size_t> body_index_;       // valid, unique body names
+  std::vector<std::string> body_names_;
+  std::vector<std::string> material_names_;
+  // Cross references resolved once every body is known.
+  struct PendingRelative {
+    size_t body;
+    Val value;
+    std::string name;
+  };
+  std::vector<PendingRelative> pending_relative_;
+};
+
+void SceneReader::ErrorTogether(const MapView& map, const MapView::Entry& a,
+                                const MapView::Entry& b) {
+  const bool a_first = a.key_loc.line != b.key_loc.line ? a.key_loc.line < b.key_loc.line
+                                                        : a.key_loc.col < b.key_loc.col;
+  const MapView::Entry& first = a_first ? a : b;
+  const MapView::Entry& second = a_first ? b : a;
+  r_.ErrorInItem(map.self(), second.key_loc,
+                 map.KeyPath(first.key) + " and " + map.KeyPath(second.key) +
+                     " are given together; give only one");
+}
+
+void SceneReader::Read(const Val& root) {
+  MapView top(r_, root,
+              {"guidesim", "name", "duration", "timestep", "substeps", "fps", "gravity", "render",
+               "camera", "lights", "materials", "bodies", "joints"});
+  if (!top.ok()) return;
+
+  if (auto v = top.Require("guidesim")) {
+    int version = 0;
+    if (r_.Integer(*v, version) && version != 1) {
+      r_.Error(*v, "must be 1: this program reads scene format version 1 (got " +
+                       r_.Describe(v->node) + ")");
+    }
+  }
+  if (auto v = top.Get("name")) r_.String(*v, m_.name);
+  if (auto v = top.Require("duration")) r_.Number(*v, m_.duration, Range::Positive());
+  if (auto v = top.Get("timestep")) r_.Number(*v, m_.timestep, Range::Positive());
+  if (auto v = top.Get("substeps")) {
+    int n = 0;
+    if (r_.Integer(*v, n)) {
+      if (n >= 1) {
+        m_.substeps = n;
+      } else {
+        r_.Error(*v, "must be an integer >= 1 (got " + r_.Describe(v->node) + ")");
+      }
+    }
+  }
+  if (auto v = top.Get("fps")) r_.Number(*v, m_.fps, Range::Positive());
+  if (auto v = top.Get("gravity")) r_.Vector(*v, m_.gravity);
+
+  // Materials before bodies (bodies name them); bodies before camera and joints (they name
+  // bodies). Errors are sorted into file order at the end, so the order here is free.
+  if (auto v = top.Get("materials")) ReadMaterials(*v);
+  if (auto v = top.Get("bodies")) ReadBodies(*v);
+  if (auto v = top.Get("render")) ReadRender(*v);
+  if (auto v = top.Get("camera")) ReadCamera(*v);
+  if (auto v = top.Get("lights")) {
+    ReadLights(*v);
+  } else {
+    Light ambient;
+    ambient.type = LightType::kAmbient;
+    ambient.intensity = 0.3;
+    Light sun;
+    sun.type = LightType::kDirectional;
+    sun.direction = kDefaultLightDirection.normalized();
+    sun.intensity = 1.0;
+    sun.shadows = true;
+    m_.lights = {ambient, sun};
+  }
+  if (auto v = top.Get("joints")) ReadJoints(*v);
+}
+
+// ---- render, camera, lights --------------------------------------------------------------
+
+void SceneReader::ReadRender(const Val& v) {
+  MapView map(r_, v, {"width", "height", "samples", "background", "shadows", "overlay"});
+  if (!map.ok()) return;
+  RenderSettings& rs = m_.render;
+  for (const char* key : {"width", "height"}) {
+    if (auto x = map.Get(key)) {
+      int n = 0;
+      if (r_.Integer(*x, n)) {
+        if (n >= 16 && n <= 8192) {
+          (std::string_view(key) == "width" ? rs.width : rs.height) = n;
+        } else {
+          r_.Error(*x, "must be an integer in 16..8192 (got " + r_.Describe(x->node) + ")");
+        }
+      }
+    }
+  }
+  if (auto x = map.Get("samples")) {
+    int n = 0;
+    if (r_.Integer(*x, n)) {
+      if (n == 1 || n == 2 || n == 4) {
+        rs.samples = n;
+      } else {
+        r_.Error(*x, "must be 1, 2 or 4 (got " + r_.Describe(x->node) + ")");
+      }
+    }
+  }
+  if (auto x = map.Get("background")) {
+    if (x->node.IsMap()) {
+      MapView grad(r_, *x, {"top", "bottom"});
+      Color top = rs.background_top, bottom = rs.background_bottom;
+      bool ok = true;
+      if (auto t = grad.Require("top")) ok = r_.ColorValue(*t, top) && ok;
+      if (auto b = grad.Require("bottom")) ok = r_.ColorValue(*b, bottom) && ok;
+      if (ok) {
+        rs.background_top = top;
+        rs.background_bottom = bottom;
+      }
+    } else {
+      Color c;
+      if (r_.ColorValue(*x, c)) rs.background_top = rs.background_bottom = c;
+    }
+  }
+  if (auto x = map.Get("shadows")) r_.Bool(*x, rs.shadows);
+  if (auto x = map.Get("overlay")) {
+    rs.overlay_loc = x->loc;
+    if (auto items = r_.List(*x)) {
+      static const std::vector<std::string> kNames = {"paths", "targets", "trails", "forces",
+                                                      "contacts"};
+      for (const Val& item : *items) {
+        const int i = r_.Choice(item, kNames);
+        if (i < 0) continue;
+        const auto o = static_cast<Overlay>(i);
+        if (std::find(rs.overlay.begin(), rs.overlay.end(), o) == rs.overlay.end()) {
+          rs.overlay.push_back(o);
+        }
+      }
+    }
+  }
+}
+
+void SceneReader::ReadCamera(const Val& v) {
+  MapView map(r_, v, {"position", "look_at", "follow", "up", "fov"});
+  if (!map.ok()) return;
+  Camera& cam = m_.camera;
+  if (auto x = map.Get("position")) r_.Vector(*x, cam.position);
+  const MapView::Entry* look = map.Find("look_at");
+  const MapView::Entry* follow = map.Find("follow");
+  bool look_ok = true;
+  if (look && follow) ErrorTogether(map, *look, *follow);
+  if (look) look_ok = r_.Vector(look->value, cam.look_at);
+  if (follow && r_.String(follow->value, cam.follow)) {
+    cam.follow_index = ResolveBody(follow->value, cam.follow);
+  }
+  bool up_ok = true;
+  std::optional<Val> up_val = map.Get("up");
+  if (up_val) up_ok = r_.Direction(*up_val, cam.up);
+  if (auto x = map.Get("fov")) {
+    double deg = 0;
+    if (r_.Number(*x, deg, Range::Interval(0, 180, true, true))) cam.fov = DegToRad(deg);
+  }
+  // The view direction is known here only for look_at (a followed body moves).
+  if (!follow && look_ok && up_ok) {
+    const Vec3 dir = cam.look_at - cam.position;
+    if (dir.norm() < 1e-12) {
+      const Val& at = look ? look->value : map.self();
+      r_.Error(at, look ? "must differ from camera.position"
+                        : "needs look_at or follow: the default look_at [0, 0, 0] is the position");
+    } else if (cam.up.normalized().cross(dir.normalized()).norm() < 1e-6) {
+      if (up_val) {
+        r_.Error(*up_val, "must not be parallel to the view direction (look_at - position)");
+      } else {
+        r_.Error(look ? look->value : map.self(),
+                 std::string(look ? "" : "(default [0, 0, 0]) ") +
+                     "gives a view direction parallel to camera.up [0, 1, 0]; set camera.up");
+      }
+    }
+  }
+}
+
+void SceneReader::ReadLights(const Val& v) {
+  auto items = r_.List(v);
+  if (!items) return;
+  for (const Val& item : *items) ReadLight(item.AsItem(item.path));
+}
+
+void SceneReader::ReadLight(const Val& v) {
+  static const std::vector<std::string> kAll = {"type",      "color",    "intensity",
+                                                "direction", "position", "shadows"};
+  MapView map(r_, v, kAll);
+  if (!map.ok()) return;
+  Light light;
+  int type = -1;
+  if (auto x = map.Require("type")) type = r_.Choice(*x, {"ambient", "directional", "point"});
+  if (type >= 0) light.type = static_cast<LightType>(type);
+  static const char* const kTypeNames[] = {"ambient", "directional", "point"};
+  auto allowed = [&](std::string_view key) {
+    if (type < 0) return true;
+    if (key == "direction" || key == "shadows") return light.type == LightType::kDirectional;
+    if (key == "position") return light.type == LightType::kPoint;
+    return true;
+  };
+  for (const auto& e : map.entries()) {
+    if (!allowed(e.key)) {
+      r_.ErrorInItem(map.self(), e.key_loc,
+                     "key '" + e.key + "' is not used by " + kTypeNames[type] + " lights");
+    }
+  }
+  if (auto x = map.Get("color")) r_.ColorValue(*x, light.color);
+  if (auto x = map.Get("intensity")) r_.Number(*x, light.intensity, Range::NonNegative());
+  light.direction = kDefaultLightDirection.normalized();
+  if (auto x = map.Get("direction"); x && allowed("direction")) r_.Direction(*x, light.direction);
+  if (auto x = map.Get("position"); x && allowed("position")) r_.Vector(*x, light.position);
+  if (auto x = map.Get("shadows"); x && allowed("shadows")) r_.Bool(*x, light.shadows);
+  if (light.type != LightType::kDirectional) light.shadows = false;
+  m_.lights.push_back(light);
+}
+
+// ---- materials ----------------------------------------------------------------------------
+
+bool SceneReader::ReadMaterialFields(const Val& v, Material& mat) {
+  MapView map(r_, v, {"color", "specular", "shininess", "checker"});
+  if (!map.ok()) return false;
+  if (auto x = map.Get("color")) r_.ColorValue(*x, mat.color);
+  if (auto x = map.Get("specular")) r_.Number(*x, mat.specular, Range::Closed(0, 1));
+  if (auto x = map.Get("shininess")) r_.Number(*x, mat.shininess, Range::Positive());
+  if (auto x = map.Get("checker")) {
+    MapView checker(r_, *x, {"color", "size"});
+    if (checker.ok()) {
+      mat.checker = true;
+      if (auto c = checker.Get("color")) r_.ColorValue(*c, mat.checker_color);
+      if (auto s = checker.Get("size")) r_.Number(*s, mat.checker_size, Range::Positive());
+    }
+  }
+  return true;
+}
+
+void SceneReader::ReadMaterials(const Val& v) {
+  MapView map(r_, v, {}, /*any_key=*/true);
+  if (!map.ok()) return;
+  for (const auto& e : map.entries()) {
+    Material mat;
+    mat.name = e.key;
+    ReadMaterialFields(e.value.AsItem("material '" + e.key + "'"), mat);
+    material_index_[e.key] = m_.materials.size();
+    material_names_.push_back(e.key);
+    m_.materials.push_back(mat);
+  }
+}
+
+// ---- bodies -----------------------------------------------------------------------------
+
+void SceneReader::ReadBodies(const Val& v) {
+  auto items = r_.List(v);
+  if (!items) return;
+  // Names first, so that messages can say `body 'ball'` and references may point forward.
+  std::vector<std::string> prefixes(items->size());
+  for (size_t i = 0; i < items->size(); ++i) {
+    const YAML::Node& n = (*items)[i].node;
+    prefixes[i] = (*items)[i].path;  // "bodies[i]"
+    if (!n.IsMap()) continue;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar() && kv.first.Scalar() == "name") {
+        if (kv.second.IsScalar() && IsValidName(kv.second.Scalar()) &&
+            !body_index_.count(kv.second.Scalar())) {
+          body_index_[kv.second.Scalar()] = i;
+          body_names_.push_back(kv.second.Scalar());
+          prefixes[i] = "body '" + kv.second.Scalar() + "'";
+        }
+        break;  // a duplicate `name` key is reported by MapView
+      }
+    }
+  }
+  bool needs_default_material = false;
+  for (size_t i = 0; i < items->size(); ++i) {
+    ReadBody((*items)[i].AsItem(prefixes[i]), i);
+    if (m_.bodies.back().material < 0) needs_default_material = true;
+  }
+  if (needs_default_material) {
+    const int index = static_cast<int>(m_.materials.size());
+    m_.materials.push_back(Material{});  // the default: #cccccc, specular 0.2, shininess 32
+    for (Body& b : m_.bodies) {
+      if (b.material < 0) b.material = index;
+    }
+  }
+  for (const PendingRelative& p : pending_relative_) {
+    Body& b = m_.bodies[p.body];
+    const int target = ResolveBody(p.value, p.name);
+    if (target < 0) continue;
+    if (static_cast<size_t>(target) == p.body) {
+      r_.Error(p.value, "must name another body, not the body itself (got " + p.name + ")");
+      continue;
+    }
+    if (b.rotation_actuator) b.rotation_actuator->relative_to_index = target;
+  }
+}
+
+int SceneReader::ResolveBody(const Val& v, const std::string& name) {
+  auto it = body_index_.find(name);
+  if (it != body_index_.end()) return static_cast<int>(it->second);
+  r_.Error(v, "names an unknown body '" + name + "'" + DidYouMean(name, body_names_));
+  return -1;
+}
+
+void SceneReader::ReadBody(const Val& v, size_t index) {
+  m_.bodies.emplace_back();
+  Body& b = m_.bodies.back();
+  b.loc = v.loc;
+  MapView map(r_, v,
+              {"name", "type", "shape", "density", "mass", "position", "rotation", "velocity",
+               "angular_velocity", "friction", "restitution", "material", "spawn_time", "visual",
+               "actuators", "deformable"});
+  if (!map.ok()) return;
+
+  if (auto x = map.Require("name")) {
+    if (r_.String(*x, b.name)) {
+      if (!IsValidName(b.name)) {
+        r_.Error(*x, "must use only letters, digits, _ and - (got " + r_.Describe(x->node) + ")");
+      } else if (auto it = body_index_.find(b.name); it != body_index_.end() && it->second != index) {
+        r_.Error(*x, "'" + b.name + "' is already used by another body (first at line " +
+                         std::to_string(m_.bodies[it->second].loc.line) + ")");
+      }
+    }
+  }
+  ShapeContext ctx;
+  if (auto x = map.Get("type")) {
+    const int t = r_.Choice(*x, {"dynamic", "static"});
+    if (t < 0) ctx.type_known = false;
+    b.is_static = t == 1;
+  }
+  ctx.is_static = b.is_static;
+
+  auto refuse_on_static = [&](const char* key) {
+    const MapView::Entry* e = map.Find(key);
+    if (e && ctx.type_known && b.is_static) {
+      r_.ErrorInItem(map.self(), e->key_loc,
+                     std::string(key) + " is not allowed on a static body (static bodies never move)");
+      return true;
+    }
+    return false;
+  };
+
+  if (auto x = map.Require("shape")) ReadShape(*x, ctx, b.shape);
+  const bool is_plane = b.shape.kind == ShapeKind::kPlane;
+
+  // Mass properties: density or mass, dynamic bodies only.
+  const MapView::Entry* density = map.Find("density");
+  const MapView::Entry* mass = map.Find("mass");
+  const bool density_refused = refuse_on_static("density");
+  const bool mass_refused = refuse_on_static("mass");
+  if (density && mass && !density_refused && !mass_refused) ErrorTogether(map, *density, *mass);
+  if (density && !density_refused) r_.Number(density->value, b.density, Range::Positive());
+  if (mass && !mass_refused) {
+    double kg = 0;
+    if (r_.Number(mass->value, kg, Range::Positive())) b.mass = kg;
+  }
+
+  for (const char* key : {"position", "rotation"}) {
+    const MapView::Entry* e = map.Find(key);
+    if (e && is_plane) {
+      r_.ErrorInItem(map.self(), e->key_loc,
+                     std::string(key) +
+                         " is not allowed on a body with a plane shape (the plane is given in "
+                         "world coordinates by its normal and offset)");
+    }
+  }
+  if (auto x = map.Get("position"); x && !is_plane) r_.Vector(*x, b.position);
+  if (auto x = map.Get("rotation"); x && !is_plane) ReadRotation(*x, b.rotation);
+
+  if (auto x = map.Get("velocity"); x && !refuse_on_static("velocity")) r_.Vector(*x, b.velocity);
+  if (auto x = map.Get("angular_velocity"); x && !refuse_on_static("angular_velocity")) {
+    Vec3 deg_per_s;
+    if (r_.Vector(*x, deg_per_s)) b.angular_velocity = deg_per_s * (kPi / 180.0);
+  }
+  if (auto x = map.Get("friction")) r_.Number(*x, b.friction, Range::NonNegative());
+  if (auto x = map.Get("restitution")) r_.Number(*x, b.restitution, Range::Closed(0, 1));
+
+  if (auto x = map.Get("material")) {
+    if (x->node.IsMap()) {
+      Material mat;  // inline: no name
+      if (ReadMaterialFields(*x, mat)) {
+        b.material = static_cast<int>(m_.materials.size());
+        m_.materials.push_back(mat);
+      }
+    } else if (!x->node.IsScalar()) {
+      r_.Error(*x, "must be a name from materials or a map {color, specular, shininess, checker} "
+                   "(got " + r_.Describe(x->node) + ")");
+    } else {
+      std::string name;
+      if (r_.String(*x, name)) {
+        auto it = material_index_.find(name);
+        if (it != material_index_.end()) {
+          b.material = static_cast<int>(it->second);
+        } else {
+          r_.Error(*x, "names an unknown material '" + name + "'" +
+                           DidYouMean(name, material_names_) +
+                           (material_names_.empty() ? "; define it under materials" : ""));
+        }
+      }
+    }
+  }
+  if (const MapView::Entry* e = map.Find("spawn_time")) {
+    b.spawn_time_loc = e->key_loc;
+    r_.Number(e->value, b.spawn_time, Range::NonNegative());
+  }
+  if (const MapView::Entry* e = map.Find("visual")) ReadVisual(e->value, e->key_loc, b);
+  if (const MapView::Entry* e = map.Find("actuators")) {
+    b.actuators_loc = e->key_loc;
+    if (ctx.type_known && b.is_static) {
+      r_.ErrorInItem(map.self(), e->key_loc,
+                     "actuators are only allowed on dynamic bodies (this body is static)");
+    } else {
+      ReadActuators(e->value, b, index);
+    }
+  }
+  // Reserved for implicit deformable solids; CheckSupported refuses it.
+  if (const MapView::Entry* e = map.Find("deformable")) b.deformable_loc = e->key_loc;
+}
+
+bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
+  static const std::vector<std::string> kForms = {"sphere", "box",  "capsule", "cylinder",
+                                                  "plane",  "mesh", "compound"};
+  MapView map(r_, v, kForms);
+  if (!map.ok()) return false;
+  if (map.entries().empty()) {
+    if (!map.had_unknown_key()) {
+      r_.Error(v, "must have one form: sphere, box, capsule, cylinder, plane, mesh or compound");
+    }
+    return false;
+  }
+  const MapView::Entry& form = map.entries().front();
+  for (size_t i = 1; i < map.entries().size(); ++i) {
+    const MapView::Entry& extra = map.entries()[i];
+    r_.ErrorInItem(map.self(), extra.key_loc,
+                   map.self().path + " has more than one form ('" + form.key + "' and '" +
+                       extra.key + "'); give exactly one");
+  }
+  Shape s;
+  s.loc = form.key_loc;
+  const Val& fv = form.value;
+  bool ok = true;
+  auto dimension = [&](MapView& dims, const char* key, double& out_value) {
+    if (auto x = dims.Require(key)) {
+      ok = r_.Number(*x, out_value, Range::Positive()) && ok;
+    } else {
+      ok = false;
+    }
+  };
+  if (form.key == "sphere") {
+    s.kind = ShapeKind::kSphere;
+    MapView dims(r_, fv, {"radius"});
+    if (!dims.ok()) return false;
+    dimension(dims, "radius", s.radius);
+  } else if (form.key == "box") {
+    s.kind = ShapeKind::kBox;
+    MapView dims(r_, fv, {"size"});
+    if (!dims.ok()) return false;
+    const Range positive = Range::Positive();
+    if (auto x = dims.Require("size")) {
+      ok = r_.Vector(*x, s.size, &positive) && ok;
+    } else {
+      ok = false;
+    }
+  } else if (form.key == "capsule" || form.key == "cylinder") {
+    s.kind = form.key == "capsule" ? ShapeKind::kCapsule : ShapeKind::kCylinder;
+    MapView dims(r_, fv, {"radius", "length"});
+    if (!dims.ok()) return false;
+    dimension(dims, "radius", s.radius);
+    dimension(dims, "length", s.length);
+  } else if (form.key == "plane") {
+    s.kind = ShapeKind::kPlane;
+    if (ctx.in_compound) {
+      r_.ErrorInItem(map.self(), form.key_loc,
+                     map.KeyPath("plane") + " is not allowed inside a compound");
+      return false;
+    }
+    if (ctx.type_known && !ctx.is_static) {
+      r_.ErrorInItem(map.self(), form.key_loc,
+                     map.KeyPath("plane") + " is only allowed on static bodies (add type: static)");
+      ok = false;
+    }
+    MapView dims(r_, fv, {"normal", "offset"});
+    if (!dims.ok()) return false;
+    if (auto x = dims.Get("normal")) ok = r_.Direction(*x, s.normal) && ok;
+    if (auto x = dims.Get("offset")) ok = r_.Number(*x, s.offset) && ok;
+  } else if (form.key == "mesh") {
+    s.kind = ShapeKind::kMesh;
+    ok = ReadMesh(fv, /*allow_collision=*/true, ctx, s.mesh) && ok;
+  } else {  // compound
+    s.kind = ShapeKind::kCompound;
+    if (ctx.in_compound) {
+      r_.ErrorInItem(map.self(), form.key_loc,
+                     map.KeyPath("compound") + " is not allowed inside a compound");
+      return false;
+    }
+    auto children = r_.List(fv);
+    if (!children) return false;
+    if (children->empty()) {
+      r_.Error(fv, "must have at least one child {shape, position, rotation}");
+      return false;
+    }
+    ShapeContext child_ctx = ctx;
+    child_ctx.in_compound = true;
+    for (const Val& c : *children) {
+      MapView child(r_, c, {"shape", "position", "rotation"});
+      if (!child.ok()) {
+        ok = false;
+        continue;
+      }
+      ShapeChild sc;
+      if (auto x = child.Require("shape")) {
+        ok = ReadShape(*x, child_ctx, sc.shape) && ok;
+      } else {
+        ok = false;
+      }
+      if (auto x = child.Get("position")) ok = r_.Vector(*x, sc.position) && ok;
+      if (auto x = child.Get("rotation")) ok = ReadRotation(*x, sc.rotation) && ok;
+      s.children.push_back(std::move(sc));
+    }
+  }
+  out = std::move(s);
+  return ok;
+}
+
+bool SceneReader::ReadMesh(const Val& v, bool allow_collision, const ShapeContext& ctx,
+                           MeshRef& out) {
+  std::vector<std::string> keys = {"file", "scale"};
+  if (allow_collision) keys.push_back("collision");
+  MapView map(r_, v, keys);
+  if (!map.ok()) return false;
+  bool ok = true;
+  if (auto x = map.Require("file")) {
+    std::string file;
+    if (r_.String(*x, file, "a file path")) {
+      fs::path p(file);
+      if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
+      p = p.lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec)) {
+        r_.Error(*x, "names a file that does not exist: '" + file + "' (looked for " +
+                         fs::absolute(p, ec).lexically_normal().string() + ")");
+        ok = false;
+      } else {
+        out.file = p.string();
+      }
+    } else {
+      ok = false;
+    }
+  } else {
+    ok = false;
+  }
+  if (auto x = map.Get("scale")) {
+    if (x->node.IsSequence()) {
+      const Range positive = Range::Positive();
+      ok = r_.Vector(*x, out.scale, &positive) && ok;
+    } else {
+      double k = 1;
+      if (r_.Number(*x, k, Range::Positive())) {
+        out.scale = Vec3::Constant(k);
+      } else {
+        ok = false;
+      }
+    }
+  }
+  if (auto x = map.Get("collision")) {
+    const int c = r_.Choice(*x, {"hull", "mesh"});
+    if (c == 1) {
+      out.collision = MeshRef::Collision::kMesh;
+      if (ctx.type_known && !ctx.is_static) {
+        r_.Error(*x, "mesh is only allowed on static bodies (dynamic bodies use collision: hull)");
+        ok = false;
+      }
+    } else if (c < 0) {
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+bool SceneReader::ReadRotation(const Val& v, Quat& out) {
+  MapView map(r_, v, {"axis", "angle", "quaternion"});
+  if (!map.ok()) return false;
+  const MapView::Entry* axis = map.Find("axis");
+  const MapView::Entry* angle = map.Find("angle");
+  const MapView::Entry* quat = map.Find("quaternion");
+  if (quat && (axis || angle)) {
+    ErrorTogether(map, *(axis ? axis : angle), *quat);
+    return false;
+  }
+  if (quat) {
+    const YAML::Node& n = quat->value.node;
+    if (!n.IsSequence() || n.size() != 4) {
+      std::string got = r_.Describe(n);
+      if (n.IsSequence()) got = "a list of " + std::to_string(n.size());
+      r_.Error(quat->value, "must be a list of 4 numbers [w, x, y, z] (got " + got + ")");
+      return false;
+    }
+    double c[4] = {0, 0, 0, 0};
+    bool ok = true;
+    size_t i = 0;
+    for (const auto& item : n) {
+      if (!r_.Number(quat->value.Item(i, item), c[i])) ok = false;
+      ++i;
+    }
+    if (!ok) return false;
+    Quat q(c[0], c[1], c[2], c[3]);
+    const double len = q.norm();
+    if (!(len > 1e-12) || !std::isfinite(len)) {
+      r_.Error(quat->value, "must not be zero (got [0, 0, 0, 0])");
+      return false;
+    }
+    q.coeffs() /= len;
+    out = q;
+    return true;
+  }
+  if (!axis && !angle) {
+    if (!map.had_unknown_key()) {
+      r_.Error(v, "must be {axis: [x, y, z], angle: degrees} or {quaternion: [w, x, y, z]}");
+    }
+    return false;
+  }
+  std::optional<Val> axis_val = map.Require("axis");
+  std::optional<Val> angle_val = map.Require("angle");
+  if (!axis_val || !angle_val) return false;
+  Vec3 a;
+  double deg = 0;
+  const bool axis_ok = r_.Direction(*axis_val, a);
+  const bool angle_ok = r_.Number(*angle_val, deg);
+  if (!axis_ok || !angle_ok) return false;
+  out = Quat(Eigen::AngleAxisd(DegToRad(deg), a));
+  return true;
+}
+
+void SceneReader::ReadVisual(const Val& v, const FileLoc& key_loc, Body& body) {
+  MapView map(r_, v, {"mesh", "position", "rotation"});
+  if (!map.ok()) return;
+  Visual vis;
+  vis.loc = key_loc;
+  ShapeContext ctx;
+  if (auto x = map.Require("mesh")) ReadMesh(*x, /*allow_collision=*/false, ctx, vis.mesh);
+  if (auto x = map.Get("position")) r_.Vector(*x, vis.position);
+  if (auto x = map.Get("rotation")) ReadRotation(*x, vis.rotation);
+  body.visual = vis;
+}
+
+void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
+  MapView map(r_, v, {"translation", "rotation"});
+  if (!map.ok()) return;
+  if (map.entries().empty() && !map.had_unknown_key()) {
+    r_.Error(v, "must have translation, rotation or both");
+    return;
+  }
+  const Range alpha_range = Range::Interval(0, 1, true, false);
+  if (const MapView::Entry* e = map.Find("translation")) {
+    MapView t(r_, e->value,
+              {"max_force", "alpha", "basic_distance", "compensate", "tension", "loop", "keys"});
+    if (t.ok()) {
+      TranslationActuator a;
+      a.loc = e->key_loc;
+      if (auto x = t.Require("max_force")) r_.Number(*x, a.max_force, Range::Positive());
+      if (auto x = t.Get("alpha")) r_.Number(*x, a.alpha, alpha_range);
+      if (auto x = t.Require("basic_distance")) r_.Number(*x, a.basic_distance, Range::Positive());
+      if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
+      if (auto x = t.Get("tension")) r_.Number(*x, a.tension, Range::Interval(0, 1, false, true));
+      if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
+      if (auto x = t.Require("keys")) {
+        if (auto items = r_.List(*x)) {
+          if (items->size() < 2) {
+            r_.Error(*x, "must have at least 2 points (got " + std::to_string(items->size()) + ")");
+          }
+          for (const Val& item : *items) {
+            Vec3 p;
+            if (r_.Vector(item, p)) a.keys.push_back(p);
+          }
+        }
+      }
+      body.translation = a;
+    }
+  }
+  if (const MapView::Entry* e = map.Find("rotation")) {
+    MapView t(r_, e->value,
+              {"max_torque", "alpha", "basic_angle", "compensate", "loop", "relative_to", "keys"});
+    if (t.ok()) {
+      RotationActuator a;
+      a.loc = e->key_loc;
+      if (auto x = t.Require("max_torque")) r_.Number(*x, a.max_torque, Range::Positive());
+      if (auto x = t.Get("alpha")) r_.Number(*x, a.alpha, alpha_range);
+      if (auto x = t.Require("basic_angle")) {
+        double deg = 0;
+        if (r_.Number(*x, deg, Range::Positive())) a.basic_angle = DegToRad(deg);
+      }
+      if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
+      if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
+      if (auto x = t.Get("relative_to")) {
+        if (r_.String(*x, a.relative_to)) {
+          pending_relative_.push_back(PendingRelative{body_index, *x, a.relative_to});
+        }
+      }
+      if (auto x = t.Require("keys")) {
+        if (auto items = r_.List(*x)) {
+          if (items->size() < 2) {
+            r_.Error(*x, "must have at least 2 orientations (got " +
+                             std::to_string(items->size()) + ")");
+          }
+          for (const Val& item : *items) {
+            Quat q = Quat::Identity();
+            if (ReadRotation(item, q)) a.keys.push_back(q);
+          }
+        }
+      }
+      body.rotation_actuator = a;
+    }
+  }
+}
+
+// ---- joints -----------------------------------------------------------------------------
+
+void SceneReader::ReadJoints(const Val& v) {
+  auto items = r_.List(v);
+  if (!items) return;
+  for (const Val& item : *items) ReadJoint(item.AsItem(item.path));
+}
+
+void SceneReader::ReadJoint(const Val& v) {
+  MapView map(r_, v, {"type", "bodies", "anchor", "axis", "limits", "cone"});
+  if (!map.ok()) return;
+  Joint j;
+  j.loc = v.loc;
+  int type = -1;
+  if (auto x = map.Require("type")) type = r_.Choice(*x, {"hinge", "ball", "fixed"});
+  if (type >= 0) j.type = static_cast<JointType>(type);
+  static const char* const kTypeNames[] = {"hinge", "ball", "fixed"};
+
+  if (auto x = map.Require("bodies")) {
+    const YAML::Node& n = x->node;
+    if (!n.IsSequence() || n.size() != 2) {
+      std::string got = r_.Describe(n);
+      if (n.IsSequence()) got = "a list of " + std::to_string(n.size());
+      r_.Error(*x, "must be a list of two body names [parent, child] (got " + got + ")");
+    } else {
+      std::string names[2];
+      bool ok[2] = {false, false};
+      for (size_t i = 0; i < 2; ++i) {
+        const Val item = x->Item(i, n[i]);
+        if (r_.String(item, names[i])) {
+          j.bodies[i] = ResolveBody(item, names[i]);
+          ok[i] = j.bodies[i] >= 0;
+        }
+      }
+      if (ok[0] && ok[1] && j.bodies[0] == j.bodies[1]) {
+        r_.Error(*x, "must name two different bodies (got '" + names[0] + "' twice)");
+      }
+    }
+  }
+  // Keys that only some joint types use.
+  auto only_for = [&](const char* key, JointType t) {
+    const MapView::Entry* e = map.Find(key);
+    if (!e) return false;
+    if (type >= 0 && j.type != t) {
+      r_.ErrorInItem(map.self(), e->key_loc,
+                     std::string("key '") + key + "' is only used by " +
+                         kTypeNames[static_cast<int>(t)] + " joints (this one is " +
+                         kTypeNames[type] + ")");
+      return false;
+    }
+    return true;
+  };
+  const bool needs_anchor = type >= 0 && j.type != JointType::kFixed;
+  if (auto x = needs_anchor ? map.Require("anchor") : map.Get("anchor")) {
+    Vec3 a;
+    if (r_.Vector(*x, a)) j.anchor = a;
+  }
+  if (type >= 0 && j.type == JointType::kHinge) {
+    if (auto x = map.Require("axis")) {
+      Vec3 a;
+      if (r_.Direction(*x, a)) j.axis = a;
+    }
+  } else {
+    only_for("axis", JointType::kHinge);
+  }
+  if (only_for("limits", JointType::kHinge)) {
+    const Val x = *map.Get("limits");
+    const YAML::Node& n = x.node;
+    if (!n.IsSequence() || n.size() != 2) {
+      std::string got = r_.Describe(n);
+      if (n.IsSequence()) got = "a list of " + std::to_string(n.size());
+      r_.Error(x, "must be a list of 2 angles [lo, hi] in degrees (got " + got + ")");
+    } else {
+      double lim[2] = {0, 0};
+      const bool lo_ok = r_.Number(x.Item(0, n[0]), lim[0]);
+      const bool hi_ok = r_.Number(x.Item(1, n[1]), lim[1]);
+      if (lo_ok && hi_ok) {
+        if (lim[0] > lim[1]) {
+          r_.Error(x, "must have lo <= hi (got [" + n[0].Scalar() + ", " + n[1].Scalar() + "])");
+        } else {
+          j.limits = std::array<double, 2>{DegToRad(lim[0]), DegToRad(lim[1])};
+        }
+      }
+    }
+  }
+  if (only_for("cone", JointType::kBall)) {
+    double deg = 0;
+    if (r_.Number(map.Find("cone")->value, deg, Range::Interval(0, 180, true, false))) {
+      j.cone = DegToRad(deg);
+    }
+  }
+  m_.joints.push_back(j);
+}
+
+// ---- entry points -----------------------------------------------------------------------
+
+std::string DefaultName(const std::string& file) {
+  std::string stem = fs::path(file).stem().string();
+  return stem.empty() ? std::string("scene") : stem;
+}
+
+LoadResult LoadFromText(const std::string& text, const std::string& file_name,
+                        const std::string& base_dir, const LoadOptions& options) {
+  LoadResult result;
+  Reader r(file_name, text);
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    result.diagnostics.Error(r.Loc(e.mark), "syntax error: " + e.msg);
+    return result;
+  }
+  if (docs.empty() || (docs.size() == 1 && docs[0].IsNull())) {
+    result.diagnostics.Error(FileLoc{file_name, 0, 0},
+                             "the scene file is empty (it needs at least guidesim: 1 and "
+                             "duration)");
+    return result;
+  }
+  if (docs.size() > 1) {
+    result.diagnostics.Error(r.Loc(docs[1]),
+                             "the scene file must hold one YAML document (found " +
+                                 std::to_string(docs.size()) + ", separated by ---)");
+    return result;
+  }
+  const YAML::Node& root = docs[0];
+  if (auto mark = scene_internal::FindUnterminatedQuote(root, text)) {
+    result.diagnostics.Error(r.Loc(*mark), "syntax error: unterminated quoted string");
+    return result;
+  }
+
+  Model model;
+  model.file = file_name;
+  model.name = DefaultName(file_name);
+  const Val root_val = r.Root(root);
+  if (!root.IsMap()) {
+    r.ErrorAt(root_val.loc, "the scene must be a map of keys such as guidesim: 1 (got " +
+                                r.Describe(root) + ")");
+  } else {
+    SceneReader reader(r, model, base_dir);
+    reader.Read(root_val);
+  }
+  for (auto& d : r.TakeSorted()) result.diagnostics.Error(d.loc, std::move(d.message));
+  if (result.diagnostics.HasErrors()) return result;
+
+  if (options.check_supported) {
+    CheckSupported(model, result.diagnostics);
+    if (result.diagnostics.HasErrors()) return result;
+  }
+  result.model = std::move(model);
+  return result;
+}
+
+void CollectMeshes(const Shape& s, std::vector<FileLoc>& out) {
+  if (s.kind == ShapeKind::kMesh) out.push_back(s.loc);
+  for (const ShapeChild& c : s.children) CollectMeshes(c.shape, out);
+}
+
+}  // namespace
+
+LoadResult LoadScene(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    LoadResult result;
+    result.diagnostics.Error(FileLoc{path, 0, 0}, "cannot read the scene file: it is a directory");
+    return result;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    LoadResult result;
+    const bool exists = fs::exists(path, ec);
+    result.diagnostics.Error(FileLoc{path, 0, 0},
+                             exists ? "cannot read the scene file (permission denied?)"
+                                    : "cannot read the scene file: no such file");
+    return result;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string base_dir = fs::path(path).parent_path().string();
+  return LoadFromText(text.str(), path, base_dir, options);
+}
+
+LoadResult LoadSceneFromString(const std::string& text, const std::string& file_name,
+                               const std::string& base_dir, const LoadOptions& options) {
+  return LoadFromText(text, file_name, base_dir, options);
+}
+
+void CheckSupported(const Model& model, Diagnostics& diagnostics) {
+  std::vector<Diagnostic> found;
+  auto add = [&](const FileLoc& loc, const std::string& message) {
+    found.push_back(Diagnostic{loc, message});
+  };
+  for (const Body& b : model.bodies) {
+    const std::string who = "body '" + b.name + "': ";
+    if (b.actuators_loc) {
+      add(*b.actuators_loc, who + "actuators are not supported yet (guidance lands in a later "
+                                  "release)");
+    }
+    std::vector<FileLoc> meshes;
+    CollectMeshes(b.shape, meshes);
+    for (const FileLoc& loc : meshes) {
+      add(loc, who + "mesh shapes are not supported yet (they land in a later release)");
+    }
+    if (b.visual) {
+      add(b.visual->loc, who + "visual meshes are not supported yet (they land in a later "
+                               "release)");
+    }
+    if (b.spawn_time_loc) {
+      add(*b.spawn_time_loc, who + "spawn_time is not supported yet (it lands in a later "
+                                   "release)");
+    }
+    if (b.deformable_loc) {
+      add(*b.deformable_loc, who + "deformable bodies are not supported yet (reserved for a "
+                                   "later version of the format)");
+    }
+  }
+  for (size_t i = 0; i < model.joints.size(); ++i) {
+    add(model.joints[i].loc, "joints[" + std::to_string(i) +
+                                 "]: joints are not supported yet (they land in a later release)");
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    if (a.loc.line != b.loc.line) return a.loc.line < b.loc.line;
+    return a.loc.col < b.loc.col;
+  });
+  for (auto& d : found) diagnostics.Error(d.loc, std::move(d.message));
+}
+
+}  // namespace guidesim

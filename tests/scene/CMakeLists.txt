@@ -1,1 +1,1 @@
-
+guidesim_test(scene_loader_test SOURCES loader_test.cpp LIBS guidesim_scene)
