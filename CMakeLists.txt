@@ -19,6 +19,11 @@ add_library(guidesim_warnings INTERFACE)
 target_compile_options(guidesim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wconversion
   -Wno-sign-conversion)
+# GCC 12 reports false -Wrestrict warnings on inlined std::string concatenation at -O2
+# (GCC bug 105329); they say nothing about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(guidesim_warnings INTERFACE -Wno-restrict)
+endif()
 if(GUIDESIM_WERROR)
   target_compile_options(guidesim_warnings INTERFACE -Werror)
 endif()

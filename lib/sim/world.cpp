@@ -89,7 +89,9 @@ void World::Substep() {
     IntegrateAngular(i, b);
   }
   ++state_.substep;
-  state_.time = static_cast<double>(state_.substep) * h_;
+  // From the count, never accumulated. Dividing by the substep rate (an exact integer for
+  // the usual timesteps) gives the correctly rounded time, so 0.22 s reads "0.22".
+  state_.time = static_cast<double>(state_.substep) / (model_.substeps / model_.timestep);
 }
 
 // Semi-implicit (symplectic) Euler: v += h g, then x += h v. For a constant acceleration a

@@ -33,7 +33,7 @@ struct BodyState {
 struct State {
   std::int64_t substep = 0;      // physics substeps done since t = 0
   std::int64_t step = 0;         // control timesteps done since t = 0
-  double time = 0;               // substep * h, computed from the count (unit: s)
+  double time = 0;               // substep / (substeps / dt), from the count (unit: s)
   std::vector<BodyState> bodies;
 };
 

@@ -1,0 +1,237 @@
+// The guidesim command line, run as a user would: exit statuses, messages, outputs,
+// determinism of the CSV and of the frames.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "io/png.h"
+
+namespace guidesim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(GUIDESIM_BINARY_DIR) + "/app/guidesim";
+const std::string kData = std::string(GUIDESIM_SOURCE_DIR) + "/tests/app/data/";
+
+struct CmdResult {
+  int status = -1;
+  std::string out, err;
+};
+
+fs::path Scratch(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("guidesim_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs guidesim with `args` (already shell-quoted where needed).
+CmdResult Guidesim(const std::string& args) {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / "guidesim_cli_io";
+  fs::create_directories(dir);
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const fs::path out = dir / ("out" + tag), err = dir / ("err" + tag);
+  const std::string cmd = kBinary + " " + args + " >" + out.string() + " 2>" + err.string() +
+                          " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  CmdResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+TEST(Cli, Version) {
+  const CmdResult r = Guidesim("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^guidesim \d+\.\d+\.\d+)"))) << r.out;
+}
+
+TEST(Cli, HelpForEachSubcommand) {
+  for (const char* sub : {"", "check ", "simulate ", "render "}) {
+    const CmdResult r = Guidesim(std::string(sub) + "--help");
+    EXPECT_EQ(r.status, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+  }
+  EXPECT_NE(Guidesim("render --help").out.find("--frames"), std::string::npos);
+}
+
+TEST(Cli, UsageMistakesExit2) {
+  EXPECT_EQ(Guidesim("").status, 2);
+  EXPECT_EQ(Guidesim("frobnicate").status, 2);
+  EXPECT_EQ(Guidesim("render").status, 2);  // no scene
+  EXPECT_EQ(Guidesim("render " + kData + "small.yaml --samples 3").status, 2);
+  EXPECT_EQ(Guidesim("render " + kData + "small.yaml --width 8").status, 2);
+  EXPECT_EQ(Guidesim("simulate " + kData + "small.yaml --no-such-flag").status, 2);
+  const fs::path dir = Scratch("frames_usage");
+  const CmdResult bad = Guidesim("render " + kData + "small.yaml -o " + dir.string() + "/x --frames 3");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--frames: expected A:B"), std::string::npos) << bad.err;
+  const CmdResult range =
+      Guidesim("render " + kData + "small.yaml -o " + dir.string() + "/x --frames 2:99");
+  EXPECT_EQ(range.status, 2);
+  EXPECT_NE(range.err.find("outside the scene's frames 0:5"), std::string::npos) << range.err;
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
+TEST(Cli, CheckSummarisesAScene) {
+  const CmdResult r = Guidesim("check " + kData + "small.yaml");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("scene: small"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames: 6 (0:5) at 10 fps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bodies: 3"), std::string::npos);
+  EXPECT_NE(r.out.find("brick: dynamic box, mass 2 kg"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("actuators: 0"), std::string::npos);
+  EXPECT_NE(r.out.find("joints: 0"), std::string::npos);
+  EXPECT_NE(r.out.find("duration: 0.5 s"), std::string::npos);
+}
+
+TEST(Cli, BadSceneReportsAllErrorsExits2AndWritesNothing) {
+  const fs::path dir = Scratch("bad");
+  for (const std::string sub : {"check ", "simulate ", "render "}) {
+    std::string extra = sub == "render " ? " -o " + (dir / "frames").string()
+                        : sub == "simulate " ? " --csv " + (dir / "t.csv").string() : "";
+    const CmdResult r = Guidesim(sub + kData + "bad.yaml" + extra);
+    EXPECT_EQ(r.status, 2) << sub;
+    EXPECT_NE(r.err.find("bad.yaml:5:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("bad.yaml:6:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(": error: "), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(Cli, MissingSceneFile) {
+  const CmdResult r = Guidesim("check /nonexistent/scene.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("/nonexistent/scene.yaml"), std::string::npos) << r.err;
+}
+
+TEST(Cli, SimulateWritesTheTelemetryCsv) {
+  const fs::path dir = Scratch("csv");
+  const CmdResult r = Guidesim("simulate " + kData + "small.yaml --csv " + (dir / "t.csv").string() +
+                         " --stats");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream csv(Slurp(dir / "t.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "time,body,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,target_u,tx,ty,tz,path_dist,fx,fy,"
+            "fz,f_sat,ext_fx,ext_fy,ext_fz,target_ru,rot_err,mx,my,mz,m_sat");
+  int rows = 0;
+  std::vector<std::string> first_rows;
+  while (std::getline(csv, line)) {
+    ++rows;
+    if (rows <= 3) first_rows.push_back(line);
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 32) << line;
+  }
+  // 0.5 s / 0.02 s = 25 steps, plus t = 0; three bodies.
+  EXPECT_EQ(rows, 26 * 3);
+  ASSERT_EQ(first_rows.size(), 3u);
+  EXPECT_EQ(first_rows[1].rfind("0,ball,-1,1,0,1,0,0,0,1,3,0,0,0,0,", 0), 0u) << first_rows[1];
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(R"(stats: steps=25 wall_s=[0-9.]+ ms_per_step=[0-9.]+ contacts_max=0\n$)")))
+      << r.out;
+}
+
+TEST(Cli, SimulateIsDeterministic) {
+  const fs::path dir = Scratch("det_csv");
+  for (const char* n : {"a.csv", "b.csv"}) {
+    ASSERT_EQ(Guidesim("simulate " + kData + "small.yaml --csv " + (dir / n).string()).status, 0);
+  }
+  const std::string a = Slurp(dir / "a.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, Slurp(dir / "b.csv"));
+}
+
+TEST(Cli, RenderWritesFramesDeterministically) {
+  const fs::path dir = Scratch("render");
+  for (const char* n : {"a", "b"}) {
+    const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + (dir / n).string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("wrote 6 frames"), std::string::npos) << r.out;
+  }
+  for (int i = 0; i < 6; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    const std::string a = Slurp(dir / "a" / name);
+    ASSERT_FALSE(a.empty()) << name;
+    EXPECT_EQ(a, Slurp(dir / "b" / name)) << name;
+    Image img;
+    ASSERT_EQ(ReadPng((dir / "a" / name).string(), &img), "");
+    EXPECT_EQ(img.width, 96);
+    EXPECT_EQ(img.height, 64);
+  }
+  // Frames differ over time: the bodies move.
+  EXPECT_NE(Slurp(dir / "a" / "frame_00000.png"), Slurp(dir / "a" / "frame_00005.png"));
+  // Nothing but the frames is left in the folder.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "a")) ++files;
+  EXPECT_EQ(files, 6);
+}
+
+TEST(Cli, RenderFrameRangeAndSize) {
+  const fs::path dir = Scratch("range");
+  const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + dir.string() +
+                         " --frames 2:4 --width 40 --height 30 --samples 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame_00002.png", "frame_00003.png",
+                                             "frame_00004.png"}));
+  Image img;
+  ASSERT_EQ(ReadPng((dir / "frame_00003.png").string(), &img), "");
+  EXPECT_EQ(img.width, 40);
+  EXPECT_EQ(img.height, 30);
+  // The same frame from a full run is identical: the range still simulates from t = 0.
+  const fs::path full = Scratch("range_full");
+  ASSERT_EQ(Guidesim("render " + kData + "small.yaml -o " + full.string() +
+                     " --width 40 --height 30 --samples 1")
+                .status,
+            0);
+  EXPECT_EQ(Slurp(dir / "frame_00003.png"), Slurp(full / "frame_00003.png"));
+}
+
+TEST(Cli, UnwritableOutputFolderExits1) {
+  const fs::path dir = Scratch("unwritable");
+  std::ofstream(dir / "file") << "x";
+  const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + (dir / "file" / "sub").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("cannot create output folder"), std::string::npos) << r.err;
+  const CmdResult c = Guidesim("simulate " + kData + "small.yaml --csv " +
+                         (dir / "file" / "t.csv").string());
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.err.find("cannot write"), std::string::npos) << c.err;
+}
+
+// Every scene shipped under scenes/ is valid.
+TEST(Cli, EveryShippedSceneChecks) {
+  int count = 0;
+  for (const auto& e : fs::recursive_directory_iterator(std::string(GUIDESIM_SOURCE_DIR) + "/scenes")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++count;
+    const CmdResult r = Guidesim("check " + e.path().string());
+    EXPECT_EQ(r.status, 0) << e.path() << "\n" << r.err;
+  }
+  EXPECT_GE(count, 1);
+}
+
+}  // namespace
+}  // namespace guidesim
