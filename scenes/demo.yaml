@@ -14,8 +14,8 @@ render:
   background: {top: "#6f9fd8", bottom: "#dce8f4"}
   shadows: true
 camera:
-  position: [0, 3.2, 12]
-  look_at: [0, 2.8, 0]
+  position: [0, 1.4, 13]
+  look_at: [0, 3.0, 0]
   fov: 45
 lights:
   - {type: ambient, color: "#ffffff", intensity: 0.3}

@@ -56,7 +56,7 @@ std::string EncodePng(const Image& image, std::string* bytes, const PngOptions& 
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_set_compression_level(png, options.compression_level);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y) {
     rows[static_cast<size_t>(y)] = const_cast<png_bytep>(image.Pixel(0, y));

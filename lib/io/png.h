@@ -7,8 +7,9 @@
 namespace guidesim {
 
 struct PngOptions {
-  // zlib level 1 with the SUB filter: about 8 ms for a 1280x720 frame here, against 21-36 ms
-  // for libpng's default filter heuristic (deps-probe.md), at a size within 2x of the best.
+  // zlib level 1 with no row filter: 7.2 ms for a rendered 1280x720 frame here (122 KB),
+  // against 9.0 ms with SUB (123 KB), 9.8 ms with UP (166 KB), 23 ms at level 6 (100 KB) and
+  // 21-36 ms with libpng's default filter heuristic (deps-probe.md). See tests/bench/bench_png.
   int compression_level = 1;
 };
 

@@ -6,17 +6,11 @@
 #include <vector>
 
 #include "core/image.h"
+#include "math/pose.h"
 #include "math/types.h"
 #include "scene/model.h"
 
 namespace guidesim {
-
-// worldFromBody of one body at the frame's time.
-struct BodyPose {
-  Vec3 position{0, 0, 0};        // world position of the body frame origin (unit: m)
-  Quat rotation = Quat::Identity();
-  bool visible = true;           // false before the body's spawn_time
-};
 
 // Size and quality of the frames; defaults come from the scene's `render` block and the
 // command line may override them.
@@ -28,6 +22,9 @@ struct RenderOptions {
   static RenderOptions FromModel(const Model& model);
 };
 
+// Not thread-safe: one Renderer must not be used by two threads at once. Render() makes the
+// renderer's own OSMesa context current on the calling thread, so a Renderer may move between
+// threads, and several Renderers (one per thread) may render in parallel.
 class Renderer {
  public:
   // Creates the offscreen context, compiles the shaders and builds a mesh for every body.

@@ -1005,6 +1005,10 @@ void CheckSupported(const Model& model, Diagnostics& diagnostics) {
                                    "later version of the format)");
     }
   }
+  if (!model.render.overlay.empty() && model.render.overlay_loc) {
+    add(*model.render.overlay_loc,
+        "render.overlay: overlays are not supported yet (they land with the guidance)");
+  }
   for (size_t i = 0; i < model.joints.size(); ++i) {
     add(model.joints[i].loc, "joints[" + std::to_string(i) +
                                  "]: joints are not supported yet (they land in a later release)");

@@ -1,1 +1,9 @@
+# One benchmark executable per source file (Google Benchmark). Run in Release.
+add_executable(bench_render bench_render.cpp)
+target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_render PRIVATE benchmark::benchmark guidesim_render guidesim_warnings)
 
+add_executable(bench_png bench_png.cpp)
+target_compile_definitions(bench_png PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_png PRIVATE benchmark::benchmark guidesim_render guidesim_sim guidesim_io
+  guidesim_warnings)

@@ -471,6 +471,8 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
   const int child_mesh_line = LineOf(text, "- shape: {mesh: {file: assets/bird.obj}}");
   const int first_joint = LineOf(text, "  - type: hinge");
   const std::vector<Expected> expected = {
+      {LineOf(text, "overlay: [paths"),
+       "render.overlay: overlays are not supported yet (they land with the guidance)"},
       {LineOf(text, "spawn_time: 0.5"),
        "body 'bird': spawn_time is not supported yet (it lands in a later release)"},
       {LineOf(text, "visual:"),
@@ -495,10 +497,10 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
     EXPECT_EQ(d.message, expected[i].message);
   }
   // Columns: at the key for body parts, at the mesh node inside shapes.
-  EXPECT_EQ(r.diagnostics.Items()[2].loc.col, 5);                               // actuators:
-  EXPECT_EQ(r.diagnostics.Items()[3].loc.col, 13);                              // {mesh: ...
-  EXPECT_EQ(r.diagnostics.Items()[4].loc.col, 19);                              // child {mesh
-  EXPECT_EQ(r.diagnostics.Items()[6].loc.col, 5);                               // type: hinge
+  EXPECT_EQ(r.diagnostics.Items()[3].loc.col, 5);                               // actuators:
+  EXPECT_EQ(r.diagnostics.Items()[4].loc.col, 13);                              // {mesh: ...
+  EXPECT_EQ(r.diagnostics.Items()[5].loc.col, 19);                              // child {mesh
+  EXPECT_EQ(r.diagnostics.Items()[7].loc.col, 5);                               // type: hinge
 }
 
 TEST_F(scene_files, SupportedSceneLoadsWithChecksOn) {

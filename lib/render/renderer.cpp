@@ -1,0 +1,755 @@
+// Offscreen renderer on OSMesa (llvmpipe), OpenGL 3.3 core profile.
+//
+// Frame: (1) shadow pass: depth of the finite, visible bodies into a 2048^2 depth texture,
+// orthographic from the first directional light with shadows, fitted to those bodies'
+// bounding spheres; (2) main pass into a multisampled FBO: every visible body (finite ones
+// first, planes last), Blinn-Phong in linear space (shaders.h), then the background
+// gradient triangle on the far plane behind them; (3) blit-resolve into a single-sample
+// FBO, glReadPixels, flip rows to top-down.
+//
+// Meshes are built once in Create, all bodies in one vertex/index buffer, one draw range per
+// body; a frame uploads only per-body uniforms. Nothing depends on time or thread timing, so
+// the same inputs give the same pixels (llvmpipe is deterministic, deps-probe.md).
+//
+// Threading: a Renderer is not thread-safe. Render() makes its own context current on the
+// calling thread, so one Renderer may be used from any one thread at a time; use one
+// Renderer per thread to render in parallel.
+#include "render/renderer.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "render/shaders.h"
+#include "render/tessellate.h"
+
+namespace guidesim {
+
+RenderOptions RenderOptions::FromModel(const Model& model) {
+  RenderOptions options;
+  options.width = model.render.width;
+  options.height = model.render.height;
+  options.samples = model.render.samples;
+  options.shadows = model.render.shadows;
+  return options;
+}
+
+namespace {
+
+using Mat4 = Eigen::Matrix4d;
+
+constexpr int kShadowMapSize = 2048;
+constexpr int kMaxLights = 8;                 // matches kMaxLights in the lit shader
+constexpr double kNear = 0.05;                // camera near plane (unit: m)
+constexpr double kFar = 500;                  // camera far plane, at least (unit: m)
+constexpr double kShadowSoftRadius = 0.03;    // radius of the shadow filter (unit: m) ...
+constexpr double kShadowMinRadiusTexels = 1.5;  // ... kept within these many texels
+constexpr double kShadowMaxRadiusTexels = 4.0;
+
+double SrgbToLinear(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+Vec3 LinearColor(const Color& c) {
+  return Vec3(SrgbToLinear(c.r), SrgbToLinear(c.g), SrgbToLinear(c.b));
+}
+
+// cameraFromWorld looking from eye to target (OpenGL: the camera looks down -Z).
+Mat4 LookAt(const Vec3& eye, const Vec3& target, const Vec3& up_hint) {
+  Vec3 forward = target - eye;
+  forward = forward.norm() > 1e-12 ? forward.normalized() : Vec3(0, 0, -1);
+  Vec3 right = forward.cross(up_hint);
+  if (right.norm() < 1e-9) {  // looking along the up vector: pick any other up
+    right = forward.cross(std::abs(forward.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitZ());
+  }
+  right.normalize();
+  const Vec3 up = right.cross(forward);
+  Mat4 m = Mat4::Identity();
+  m.block<1, 3>(0, 0) = right.transpose();
+  m.block<1, 3>(1, 0) = up.transpose();
+  m.block<1, 3>(2, 0) = -forward.transpose();
+  m(0, 3) = -right.dot(eye);
+  m(1, 3) = -up.dot(eye);
+  m(2, 3) = forward.dot(eye);
+  return m;
+}
+
+// clipFromCamera, OpenGL conventions (NDC z in [-1, 1]).
+Mat4 Perspective(double fovy, double aspect, double near, double far) {
+  const double f = 1.0 / std::tan(0.5 * fovy);
+  Mat4 m = Mat4::Zero();
+  m(0, 0) = f / aspect;
+  m(1, 1) = f;
+  m(2, 2) = (far + near) / (near - far);
+  m(2, 3) = 2 * far * near / (near - far);
+  m(3, 2) = -1;
+  return m;
+}
+
+Mat4 Ortho(double left, double right, double bottom, double top, double near, double far) {
+  Mat4 m = Mat4::Identity();
+  m(0, 0) = 2 / (right - left);
+  m(1, 1) = 2 / (top - bottom);
+  m(2, 2) = -2 / (far - near);
+  m(0, 3) = -(right + left) / (right - left);
+  m(1, 3) = -(top + bottom) / (top - bottom);
+  m(2, 3) = -(far + near) / (far - near);
+  return m;
+}
+
+Mat4 WorldFromBody(const BodyPose& pose) {
+  Mat4 m = Mat4::Identity();
+  m.block<3, 3>(0, 0) = pose.rotation.normalized().toRotationMatrix();
+  m.block<3, 1>(0, 3) = pose.position;
+  return m;
+}
+
+void SetMatrix(GLint location, const Mat4& m) {
+  const Eigen::Matrix4f f = m.cast<float>();  // column-major, as GL expects
+  glUniformMatrix4fv(location, 1, GL_FALSE, f.data());
+}
+void SetVec3(GLint location, const Vec3& v) {
+  glUniform3f(location, static_cast<float>(v.x()), static_cast<float>(v.y()),
+              static_cast<float>(v.z()));
+}
+void SetColor(GLint location, const Color& c) {
+  glUniform3f(location, static_cast<float>(c.r), static_cast<float>(c.g),
+              static_cast<float>(c.b));
+}
+
+GLuint CompileShader(GLenum type, const char* source, const char* name, std::string* error) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    std::array<char, 4096> log{};
+    glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    *error = std::string("compiling the ") + name + " shader failed: " + log.data();
+    glDeleteShader(shader);
+    return 0;
+  }
+  return shader;
+}
+
+GLuint LinkProgram(const char* vertex, const char* fragment, const char* name,
+                   std::string* error) {
+  const GLuint vs = CompileShader(GL_VERTEX_SHADER, vertex, name, error);
+  if (vs == 0) return 0;
+  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, fragment, name, error);
+  if (fs == 0) {
+    glDeleteShader(vs);
+    return 0;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    std::array<char, 4096> log{};
+    glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    *error = std::string("linking the ") + name + " program failed: " + log.data();
+    glDeleteProgram(program);
+    return 0;
+  }
+  return program;
+}
+
+std::string GlErrorText(GLenum code) {
+  switch (code) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    default: return "GL error " + std::to_string(code);
+  }
+}
+
+// Reports (and clears) pending GL errors.
+bool CheckGl(const char* what, std::string* error) {
+  const GLenum code = glGetError();
+  if (code == GL_NO_ERROR) return true;
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  *error = std::string(what) + ": " + GlErrorText(code);
+  return false;
+}
+
+// One body's range in the shared index buffer, and what it is drawn with.
+struct Part {
+  int body = 0;
+  GLsizei first_index = 0;
+  GLsizei index_count = 0;
+  bool infinite = false;      // contains a plane: drawn, but neither casts nor bounds shadows
+  bool is_static = false;
+  Vec3 bound_centre{0, 0, 0};  // bounding sphere in the body frame (unit: m)
+  double bound_radius = 0;
+  Vec3 color{0, 0, 0};        // linear
+  Vec3 checker_color{0, 0, 0};
+  bool checker = false;
+  double checker_size = 1;
+  double specular = 0;
+  double shininess = 1;
+};
+
+struct LitUniforms {
+  GLint world_from_body, clip_from_world, light_count, light_is_point, light_radiance,
+      light_vector, ambient, shadow_light, shadow_map, shadow_from_world, shadow_normal_offset,
+      shadow_kernel_radius, camera_position, base_color, checker_color, checker, checker_size,
+      checker_from_world, specular, shininess, background_top, background_bottom,
+      viewport_height, fog_range;
+};
+
+class OsMesaRenderer final : public Renderer {
+ public:
+  OsMesaRenderer(const Model& model, const RenderOptions& options)
+      : model_(model), options_(options) {}
+  ~OsMesaRenderer() override;
+  OsMesaRenderer(const OsMesaRenderer&) = delete;
+  OsMesaRenderer& operator=(const OsMesaRenderer&) = delete;
+
+  bool Init(std::string* error);
+  bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) override;
+
+ private:
+  bool MakeCurrent(std::string* error);
+  bool BuildMeshes(std::string* error);
+  bool BuildPrograms(std::string* error);
+  bool BuildFramebuffers(std::string* error);
+  void SetLights();
+  // Fits the shadow frustum to the visible finite bodies and fills the depth map. Returns
+  // false when nothing casts a shadow this frame.
+  bool ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow_from_world,
+                  double* texel_size);
+
+  const Model& model_;
+  RenderOptions options_;
+  OSMesaContext context_ = nullptr;
+  std::vector<std::uint8_t> context_buffer_;  // OSMesa's own (unused) colour buffer
+  std::vector<Part> parts_;
+  std::vector<const Part*> draw_order_;      // finite bodies first, planes last (the depth
+                                             // test then skips the plane under them)
+  Vec3 plane_centre_{0, 0, 0};
+  double plane_half_size_ = 100;
+  int shadow_light_ = -1;                    // index into the GL light arrays
+  Vec3 shadow_light_direction_{0, -1, 0};    // the way the shadow light travels
+
+  GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, empty_vao_ = 0;
+  GLuint lit_program_ = 0, depth_program_ = 0, background_program_ = 0;
+  LitUniforms lit_{};
+  GLint depth_world_from_body_ = -1, depth_clip_from_world_ = -1;
+  GLint bg_top_ = -1, bg_bottom_ = -1, bg_viewport_height_ = -1;
+  GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0;
+  GLuint resolve_fbo_ = 0, resolve_color_ = 0, resolve_depth_ = 0;
+  GLuint shadow_fbo_ = 0, shadow_texture_ = 0;
+  std::vector<std::uint8_t> readback_;
+};
+
+OsMesaRenderer::~OsMesaRenderer() {
+  if (context_ == nullptr) return;
+  std::string ignored;
+  if (MakeCurrent(&ignored)) {
+    const GLuint buffers[] = {vbo_, ibo_};
+    glDeleteBuffers(2, buffers);
+    const GLuint arrays[] = {vao_, empty_vao_};
+    glDeleteVertexArrays(2, arrays);
+    glDeleteProgram(lit_program_);
+    glDeleteProgram(depth_program_);
+    glDeleteProgram(background_program_);
+    const GLuint fbos[] = {msaa_fbo_, resolve_fbo_, shadow_fbo_};
+    glDeleteFramebuffers(3, fbos);
+    const GLuint rbos[] = {msaa_color_, msaa_depth_, resolve_color_, resolve_depth_};
+    glDeleteRenderbuffers(4, rbos);
+    glDeleteTextures(1, &shadow_texture_);
+  }
+  OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  OSMesaDestroyContext(context_);
+}
+
+bool OsMesaRenderer::MakeCurrent(std::string* error) {
+  if (OSMesaGetCurrentContext() == context_) return true;
+  constexpr int kSize = 16;  // we draw into our own FBOs; this buffer only satisfies OSMesa
+  context_buffer_.resize(kSize * kSize * 4);
+  if (!OSMesaMakeCurrent(context_, context_buffer_.data(), GL_UNSIGNED_BYTE, kSize, kSize)) {
+    *error = "OSMesaMakeCurrent failed";
+    return false;
+  }
+  return true;
+}
+
+bool OsMesaRenderer::Init(std::string* error) {
+  if (options_.width < 1 || options_.height < 1 || options_.width > 8192 ||
+      options_.height > 8192) {
+    *error = "render size " + std::to_string(options_.width) + "x" +
+             std::to_string(options_.height) + " is outside 1..8192";
+    return false;
+  }
+  if (options_.samples != 1 && options_.samples != 2 && options_.samples != 4) {
+    *error = "render samples must be 1, 2 or 4, not " + std::to_string(options_.samples);
+    return false;
+  }
+  const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS, 0,
+                            OSMESA_STENCIL_BITS, 0,
+                            OSMESA_ACCUM_BITS, 0,
+                            OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION, 3,
+                            OSMESA_CONTEXT_MINOR_VERSION, 3,
+                            0};
+  context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (context_ == nullptr) {
+    *error = "OSMesaCreateContextAttribs failed (OpenGL 3.3 core profile)";
+    return false;
+  }
+  if (!MakeCurrent(error)) return false;
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  if (!BuildMeshes(error) || !BuildPrograms(error) || !BuildFramebuffers(error)) return false;
+  SetLights();
+  return CheckGl("setting up the renderer", error);
+}
+
+bool OsMesaRenderer::BuildMeshes(std::string* error) {
+  // Planes are drawn as a square centred where the camera looks at t = 0.
+  const Camera& camera = model_.camera;
+  plane_centre_ = camera.look_at;
+  if (camera.follow_index >= 0 && camera.follow_index < static_cast<int>(model_.bodies.size())) {
+    plane_centre_ = model_.bodies[camera.follow_index].position;
+  }
+  render::TessellationParams params;
+  plane_half_size_ = params.plane_half_size;
+  render::TriangleMesh mesh;
+  const Material default_material;
+  for (size_t i = 0; i < model_.bodies.size(); ++i) {
+    const Body& body = model_.bodies[i];
+    if (body.visual) {
+      *error = "body '" + body.name + "': visual meshes are not supported yet";
+      return false;
+    }
+    Part part;
+    part.body = static_cast<int>(i);
+    part.is_static = body.is_static;
+    const size_t first_vertex = mesh.vertices.size();
+    part.first_index = static_cast<GLsizei>(mesh.indices.size());
+    const Vec3 centre_in_body = body.rotation.conjugate() * (plane_centre_ - body.position);
+    const std::string shape_error =
+        render::AppendShape(body.shape, Quat::Identity(), Vec3::Zero(), centre_in_body, params,
+                            &mesh, &part.infinite);
+    if (!shape_error.empty()) {
+      *error = "body '" + body.name + "': " + shape_error;
+      return false;
+    }
+    part.index_count = static_cast<GLsizei>(mesh.indices.size()) - part.first_index;
+    // Bounding sphere about the centre of the vertices' bounding box.
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (size_t v = first_vertex; v < mesh.vertices.size(); ++v) {
+      const float* p = mesh.vertices[v].position;
+      const Vec3 q(p[0], p[1], p[2]);
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    if (first_vertex < mesh.vertices.size()) {
+      part.bound_centre = 0.5 * (lo + hi);
+      for (size_t v = first_vertex; v < mesh.vertices.size(); ++v) {
+        const float* p = mesh.vertices[v].position;
+        part.bound_radius =
+            std::max(part.bound_radius, (Vec3(p[0], p[1], p[2]) - part.bound_centre).norm());
+      }
+    }
+    const bool has_material =
+        body.material >= 0 && body.material < static_cast<int>(model_.materials.size());
+    const Material& material = has_material ? model_.materials[body.material] : default_material;
+    part.color = LinearColor(material.color);
+    part.checker_color = LinearColor(material.checker_color);
+    part.checker = material.checker;
+    part.checker_size = material.checker_size > 0 ? material.checker_size : 1.0;
+    part.specular = material.specular;
+    part.shininess = std::max(material.shininess, 1e-3);
+    parts_.push_back(part);
+  }
+  for (const Part& part : parts_) {
+    if (!part.infinite) draw_order_.push_back(&part);
+  }
+  for (const Part& part : parts_) {
+    if (part.infinite) draw_order_.push_back(&part);
+  }
+
+  glGenVertexArrays(1, &vao_);
+  glGenVertexArrays(1, &empty_vao_);
+  glBindVertexArray(vao_);
+  glGenBuffers(1, &vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(render::Vertex)),
+               mesh.vertices.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &ibo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+               mesh.indices.data(), GL_STATIC_DRAW);
+  constexpr GLsizei kStride = sizeof(render::Vertex);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
+  glEnableVertexAttribArray(1);
+  // GL takes the attribute's byte offset into the bound buffer as a pointer.
+  const void* normal_offset = reinterpret_cast<const void*>(offsetof(render::Vertex, normal));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, normal_offset);
+  glBindVertexArray(0);
+  return CheckGl("uploading meshes", error);
+}
+
+bool OsMesaRenderer::BuildPrograms(std::string* error) {
+  lit_program_ = LinkProgram(render::kLitVertexShader, render::kLitFragmentShader, "lit", error);
+  if (lit_program_ == 0) return false;
+  depth_program_ =
+      LinkProgram(render::kDepthVertexShader, render::kDepthFragmentShader, "depth", error);
+  if (depth_program_ == 0) return false;
+  background_program_ = LinkProgram(render::kBackgroundVertexShader,
+                                    render::kBackgroundFragmentShader, "background", error);
+  if (background_program_ == 0) return false;
+
+  const GLuint p = lit_program_;
+  auto u = [p](const char* name) { return glGetUniformLocation(p, name); };
+  lit_ = LitUniforms{u("uWorldFromBody"),   u("uClipFromWorld"),       u("uLightCount"),
+                     u("uLightIsPoint"),    u("uLightRadiance"),       u("uLightVector"),
+                     u("uAmbient"),         u("uShadowLight"),         u("uShadowMap"),
+                     u("uShadowFromWorld"), u("uShadowNormalOffset"),  u("uShadowKernelRadius"),
+                     u("uCameraPosition"),  u("uBaseColor"),           u("uCheckerColor"),
+                     u("uChecker"),         u("uCheckerSize"),         u("uCheckerFromWorld"),
+                     u("uSpecular"),        u("uShininess"),           u("uBackgroundTop"),
+                     u("uBackgroundBottom"), u("uViewportHeight"),     u("uFogRange")};
+  depth_world_from_body_ = glGetUniformLocation(depth_program_, "uWorldFromBody");
+  depth_clip_from_world_ = glGetUniformLocation(depth_program_, "uClipFromWorld");
+  bg_top_ = glGetUniformLocation(background_program_, "uBackgroundTop");
+  bg_bottom_ = glGetUniformLocation(background_program_, "uBackgroundBottom");
+  bg_viewport_height_ = glGetUniformLocation(background_program_, "uViewportHeight");
+  return CheckGl("building shader programs", error);
+}
+
+bool OsMesaRenderer::BuildFramebuffers(std::string* error) {
+  const int w = options_.width, h = options_.height;
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::min(options_.samples, std::max(1, max_samples));
+  auto complete = [error](const char* what) {
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status == GL_FRAMEBUFFER_COMPLETE) return true;
+    *error = std::string(what) + " framebuffer is incomplete (status " +
+             std::to_string(status) + ")";
+    return false;
+  };
+
+  glGenFramebuffers(1, &resolve_fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+  glGenRenderbuffers(1, &resolve_color_);
+  glBindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
+  if (samples == 1) {  // drawn into directly
+    glGenRenderbuffers(1, &resolve_depth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, resolve_depth_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              resolve_depth_);
+  }
+  if (!complete("the resolve")) return false;
+
+  if (samples > 1) {
+    glGenFramebuffers(1, &msaa_fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
+    glGenRenderbuffers(1, &msaa_color_);
+    glBindRenderbuffer(GL_RENDERBUFFER, msaa_color_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color_);
+    glGenRenderbuffers(1, &msaa_depth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
+    if (!complete("the multisampled")) return false;
+  }
+
+  // The shadow light: the first directional light with shadows.
+  if (options_.shadows) {
+    int index = 0;
+    for (const Light& light : model_.lights) {
+      if (light.type == LightType::kAmbient) continue;
+      if (index >= kMaxLights) break;
+      if (light.type == LightType::kDirectional && light.shadows &&
+          light.direction.norm() > 1e-12) {
+        shadow_light_ = index;
+        shadow_light_direction_ = light.direction.normalized();
+        break;
+      }
+      ++index;
+    }
+  }
+  if (shadow_light_ >= 0) {
+    glGenTextures(1, &shadow_texture_);
+    glBindTexture(GL_TEXTURE_2D, shadow_texture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0,
+                 GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
+    // Linear filtering with depth comparison: hardware 2x2 percentage-closer filtering.
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glGenFramebuffers(1, &shadow_fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture_, 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+    if (!complete("the shadow map")) return false;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  readback_.resize(static_cast<size_t>(w) * h * 4);
+  return CheckGl("creating framebuffers", error);
+}
+
+void OsMesaRenderer::SetLights() {
+  Vec3 ambient(0, 0, 0);
+  std::array<GLint, kMaxLights> is_point{};
+  std::array<float, 3 * kMaxLights> radiance{}, vector{};
+  int count = 0;
+  for (const Light& light : model_.lights) {
+    const Vec3 r = LinearColor(light.color) * light.intensity;
+    if (light.type == LightType::kAmbient) {
+      ambient += r;
+      continue;
+    }
+    if (count >= kMaxLights) continue;
+    Vec3 v;
+    if (light.type == LightType::kPoint) {
+      is_point[count] = 1;
+      v = light.position;
+    } else {
+      const double n = light.direction.norm();
+      v = n > 1e-12 ? Vec3(-light.direction / n) : Vec3(0, 1, 0);  // towards the light
+    }
+    for (int k = 0; k < 3; ++k) {
+      radiance[3 * count + k] = static_cast<float>(r[k]);
+      vector[3 * count + k] = static_cast<float>(v[k]);
+    }
+    ++count;
+  }
+  glUseProgram(lit_program_);
+  glUniform1i(lit_.light_count, count);
+  glUniform1iv(lit_.light_is_point, kMaxLights, is_point.data());
+  glUniform3fv(lit_.light_radiance, kMaxLights, radiance.data());
+  glUniform3fv(lit_.light_vector, kMaxLights, vector.data());
+  SetVec3(lit_.ambient, ambient);
+  glUniform1i(lit_.shadow_map, 0);
+  SetColor(lit_.background_top, model_.render.background_top);
+  SetColor(lit_.background_bottom, model_.render.background_bottom);
+  glUniform1f(lit_.viewport_height, static_cast<float>(options_.height));
+  glUseProgram(background_program_);
+  SetColor(bg_top_, model_.render.background_top);
+  SetColor(bg_bottom_, model_.render.background_bottom);
+  glUniform1f(bg_viewport_height_, static_cast<float>(options_.height));
+  glUseProgram(0);
+}
+
+bool OsMesaRenderer::ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow_from_world,
+                                double* texel_size) {
+  // Light view: looking along the light direction, a fixed basis so that only the fitted
+  // window moves from frame to frame.
+  const Vec3 forward = shadow_light_direction_;
+  const Mat4 light_from_world =
+      LookAt(Vec3::Zero(), forward, std::abs(forward.y()) < 0.99 ? Vec3::UnitY() : Vec3::UnitZ());
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  bool any = false;
+  for (const Part& part : parts_) {
+    const BodyPose& pose = poses[part.body];
+    if (!pose.visible || part.infinite || part.index_count == 0) continue;
+    const Vec3 world_centre = pose.rotation.normalized() * part.bound_centre + pose.position;
+    const Vec3 c = (light_from_world * world_centre.homogeneous()).head<3>();
+    lo = lo.cwiseMin(c - Vec3::Constant(part.bound_radius));
+    hi = hi.cwiseMax(c + Vec3::Constant(part.bound_radius));
+    any = true;
+  }
+  if (!any) return false;
+
+  // A square window, its edge rounded up to 1/8 of a power of two and its centre snapped to
+  // whole texels, so a slowly changing scene does not make the shadow edges crawl.
+  double size = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1e-3}) * 1.02;
+  const double step = std::exp2(std::floor(std::log2(size))) / 8;
+  size = std::ceil(size / step) * step;
+  const double texel = size / kShadowMapSize;
+  const double cx = std::round(0.5 * (lo.x() + hi.x()) / texel) * texel;
+  const double cy = std::round(0.5 * (lo.y() + hi.y()) / texel) * texel;
+  // Camera space looks down -Z: depth along the light is -z.
+  const double near = -hi.z() - 0.5, far = -lo.z() + 0.5;
+  const Mat4 clip_from_world =
+      Ortho(cx - 0.5 * size, cx + 0.5 * size, cy - 0.5 * size, cy + 0.5 * size, near, far) *
+      light_from_world;
+  Mat4 uv_from_clip = Mat4::Identity();
+  uv_from_clip.block<3, 3>(0, 0) *= 0.5;
+  uv_from_clip.block<3, 1>(0, 3) = Vec3::Constant(0.5);
+  *shadow_from_world = uv_from_clip * clip_from_world;
+  *texel_size = texel;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
+  glViewport(0, 0, kShadowMapSize, kShadowMapSize);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  // Back faces only, pushed away by a slope-scaled offset; depth clamp keeps casters that
+  // stick out of the window's depth range.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_FRONT);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(0.0f, 1.0f);
+  glEnable(GL_DEPTH_CLAMP);
+  glUseProgram(depth_program_);
+  SetMatrix(depth_clip_from_world_, clip_from_world);
+  glBindVertexArray(vao_);
+  for (const Part& part : parts_) {
+    const BodyPose& pose = poses[part.body];
+    if (!pose.visible || part.infinite || part.index_count == 0) continue;
+    SetMatrix(depth_world_from_body_, WorldFromBody(pose));
+    glDrawElements(GL_TRIANGLES, part.index_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(sizeof(std::uint32_t) * part.first_index));
+  }
+  glDisable(GL_DEPTH_CLAMP);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glCullFace(GL_BACK);
+  return true;
+}
+
+bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) {
+  if (poses.size() != model_.bodies.size()) {
+    *error = "Render got " + std::to_string(poses.size()) + " poses for " +
+             std::to_string(model_.bodies.size()) + " bodies";
+    return false;
+  }
+  if (!MakeCurrent(error)) return false;
+  const int w = options_.width, h = options_.height;
+
+  // Camera.
+  const Camera& camera = model_.camera;
+  Vec3 target = camera.look_at;
+  if (camera.follow_index >= 0 && camera.follow_index < static_cast<int>(poses.size())) {
+    target = poses[camera.follow_index].position;
+  }
+  const double far = kFar + (camera.position - plane_centre_).norm();
+  const Mat4 clip_from_world =
+      Perspective(camera.fov, static_cast<double>(w) / h, kNear, far) *
+      LookAt(camera.position, target, camera.up);
+
+  // (1) Shadow map.
+  Mat4 shadow_from_world = Mat4::Identity();
+  double texel = 0;
+  const bool shadows = shadow_light_ >= 0 && ShadowPass(poses, &shadow_from_world, &texel);
+
+  // (2) Main pass: the bodies, then the background behind them. Clearing colour too lets
+  // llvmpipe start from cleared tiles instead of loading the previous frame.
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_ != 0 ? msaa_fbo_ : resolve_fbo_);
+  glViewport(0, 0, w, h);
+  glDepthMask(GL_TRUE);
+  glClearColor(0, 0, 0, 1);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glCullFace(GL_BACK);
+  glUseProgram(lit_program_);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, shadow_texture_);
+  SetMatrix(lit_.clip_from_world, clip_from_world);
+  SetVec3(lit_.camera_position, camera.position);
+  glUniform1i(lit_.shadow_light, shadows ? shadow_light_ : -1);
+  SetMatrix(lit_.shadow_from_world, shadow_from_world);
+  glUniform1f(lit_.shadow_normal_offset, static_cast<float>(1.5 * texel));
+  const double kernel = std::clamp(kShadowSoftRadius / std::max(texel, 1e-12),
+                                   kShadowMinRadiusTexels, kShadowMaxRadiusTexels);
+  glUniform1f(lit_.shadow_kernel_radius, static_cast<float>(kernel / kShadowMapSize));
+  // Fog fades the plane squares into the background before their far edge shows.
+  const double edge = plane_half_size_ - (camera.position - plane_centre_).norm();
+  const float fog_start = static_cast<float>(std::max(0.3 * plane_half_size_, 0.35 * edge));
+  const float fog_end = static_cast<float>(std::max(0.9 * edge, fog_start + 1.0));
+  glBindVertexArray(vao_);
+  for (const Part* part_ptr : draw_order_) {
+    const Part& part = *part_ptr;
+    const BodyPose& pose = poses[part.body];
+    if (!pose.visible || part.index_count == 0) continue;
+    const Mat4 world_from_body = WorldFromBody(pose);
+    SetMatrix(lit_.world_from_body, world_from_body);
+    // Static bodies carry the checkerboard in world axes, moving ones in their own frame
+    // (so it does not slide over them).
+    SetMatrix(lit_.checker_from_world,
+              part.is_static ? Mat4::Identity() : Mat4(world_from_body.inverse()));
+    SetVec3(lit_.base_color, part.color);
+    SetVec3(lit_.checker_color, part.checker_color);
+    glUniform1i(lit_.checker, part.checker ? 1 : 0);
+    glUniform1f(lit_.checker_size, static_cast<float>(part.checker_size));
+    glUniform1f(lit_.specular, static_cast<float>(part.specular));
+    glUniform1f(lit_.shininess, static_cast<float>(part.shininess));
+    glUniform2f(lit_.fog_range, part.infinite ? fog_start : 0.f, part.infinite ? fog_end : 0.f);
+    // Closed meshes cull their back faces; planes are drawn from both sides.
+    if (part.infinite) {
+      glDisable(GL_CULL_FACE);
+    } else {
+      glEnable(GL_CULL_FACE);
+    }
+    glDrawElements(GL_TRIANGLES, part.index_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(sizeof(std::uint32_t) * part.first_index));
+  }
+  // The background triangle lies on the far plane: drawn last with LEQUAL, it fills only
+  // the pixels no body covered.
+  glDisable(GL_CULL_FACE);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glUseProgram(background_program_);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
+  glBindVertexArray(0);
+
+  // (3) Resolve and read back (GL rows run bottom-up).
+  if (msaa_fbo_ != 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
+  if (!CheckGl("rendering a frame", error)) return false;
+  if (out->width != w || out->height != h) *out = Image(w, h);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* src = readback_.data() + static_cast<size_t>(h - 1 - y) * w * 4;
+    std::uint8_t* dst = out->Pixel(0, y);
+    for (int x = 0; x < w; ++x) {
+      dst[3 * x + 0] = src[4 * x + 0];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<Renderer> Renderer::Create(const Model& model, const RenderOptions& options,
+                                           std::string* error) {
+  auto renderer = std::make_unique<OsMesaRenderer>(model, options);
+  if (!renderer->Init(error)) return nullptr;
+  return renderer;
+}
+
+}  // namespace guidesim

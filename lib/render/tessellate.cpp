@@ -1,0 +1,166 @@
+#include "render/tessellate.h"
+
+#include <cmath>
+
+namespace guidesim::render {
+namespace {
+
+// Writes shape-frame points and normals through bodyFromShape.
+class MeshWriter {
+ public:
+  MeshWriter(const Quat& rotation, const Vec3& translation, TriangleMesh* mesh)
+      : rotation_(rotation.toRotationMatrix()), translation_(translation), mesh_(mesh) {}
+
+  std::uint32_t Add(const Vec3& position, const Vec3& normal) {
+    const Vec3 p = rotation_ * position + translation_;
+    const Vec3 n = (rotation_ * normal).normalized();
+    Vertex v{};
+    for (int k = 0; k < 3; ++k) {
+      v.position[k] = static_cast<float>(p[k]);
+      v.normal[k] = static_cast<float>(n[k]);
+    }
+    mesh_->vertices.push_back(v);
+    return static_cast<std::uint32_t>(mesh_->vertices.size() - 1);
+  }
+  void Triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    mesh_->indices.insert(mesh_->indices.end(), {a, b, c});
+  }
+
+ private:
+  Mat3 rotation_;
+  Vec3 translation_;
+  TriangleMesh* mesh_;
+};
+
+// A capsule along Y (cap centres at +-half_length) from latitude/longitude rows; a sphere
+// when half_length is 0. The equator row is doubled for a capsule: the band between the two
+// copies is the cylinder.
+void AddCapsule(double radius, double half_length, const TessellationParams& params,
+                MeshWriter* out) {
+  const int slices = params.sphere_slices;
+  const int stacks = params.sphere_stacks + params.sphere_stacks % 2;
+  struct Row {
+    double theta, y_offset;
+  };
+  std::vector<Row> rows;
+  for (int i = 0; i <= stacks / 2; ++i) rows.push_back({kPi * i / stacks, half_length});
+  for (int i = stacks / 2 + (half_length > 0 ? 0 : 1); i <= stacks; ++i) {
+    rows.push_back({kPi * i / stacks, -half_length});
+  }
+  std::vector<std::uint32_t> ids;
+  for (const Row& row : rows) {
+    for (int j = 0; j <= slices; ++j) {
+      const double phi = 2 * kPi * j / slices;
+      const Vec3 dir(std::sin(row.theta) * std::sin(phi), std::cos(row.theta),
+                     std::sin(row.theta) * std::cos(phi));
+      ids.push_back(out->Add(radius * dir + Vec3(0, row.y_offset, 0), dir));
+    }
+  }
+  const int stride = slices + 1;
+  for (size_t r = 0; r + 1 < rows.size(); ++r) {
+    for (int j = 0; j < slices; ++j) {
+      const std::uint32_t a = ids[r * stride + j], b = ids[(r + 1) * stride + j];
+      const std::uint32_t c = ids[(r + 1) * stride + j + 1], d = ids[r * stride + j + 1];
+      // a and d coincide at the north pole, b and c at the south pole.
+      if (r + 2 != rows.size()) out->Triangle(a, b, c);
+      if (r != 0) out->Triangle(a, c, d);
+    }
+  }
+}
+
+void AddCylinder(double radius, double half_length, const TessellationParams& params,
+                 MeshWriter* out) {
+  const int slices = params.cylinder_slices;
+  std::vector<std::uint32_t> top, bottom, top_cap, bottom_cap;
+  for (int j = 0; j <= slices; ++j) {
+    const double phi = 2 * kPi * j / slices;
+    const Vec3 radial(std::sin(phi), 0, std::cos(phi));
+    top.push_back(out->Add(radius * radial + Vec3(0, half_length, 0), radial));
+    bottom.push_back(out->Add(radius * radial - Vec3(0, half_length, 0), radial));
+    top_cap.push_back(out->Add(radius * radial + Vec3(0, half_length, 0), Vec3::UnitY()));
+    bottom_cap.push_back(out->Add(radius * radial - Vec3(0, half_length, 0), -Vec3::UnitY()));
+  }
+  const std::uint32_t top_centre = out->Add(Vec3(0, half_length, 0), Vec3::UnitY());
+  const std::uint32_t bottom_centre = out->Add(Vec3(0, -half_length, 0), -Vec3::UnitY());
+  for (int j = 0; j < slices; ++j) {
+    out->Triangle(top[j], bottom[j], bottom[j + 1]);
+    out->Triangle(top[j], bottom[j + 1], top[j + 1]);
+    out->Triangle(top_centre, top_cap[j], top_cap[j + 1]);
+    out->Triangle(bottom_centre, bottom_cap[j + 1], bottom_cap[j]);
+  }
+}
+
+void AddBox(const Vec3& size, MeshWriter* out) {
+  const Vec3 h = 0.5 * size;
+  // (normal, u, v) with u x v = normal: corners (-u,-v), (u,-v), (u,v), (-u,v) run
+  // counter-clockwise seen from outside.
+  const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY(), z = Vec3::UnitZ();
+  const Vec3 faces[6][3] = {{x, y, z}, {-x, z, y}, {y, z, x}, {-y, x, z}, {z, x, y}, {-z, y, x}};
+  for (const auto& f : faces) {
+    const Vec3 n = f[0].cwiseProduct(h), u = f[1].cwiseProduct(h), v = f[2].cwiseProduct(h);
+    const std::uint32_t a = out->Add(n - u - v, f[0]), b = out->Add(n + u - v, f[0]);
+    const std::uint32_t c = out->Add(n + u + v, f[0]), d = out->Add(n - u + v, f[0]);
+    out->Triangle(a, b, c);
+    out->Triangle(a, c, d);
+  }
+}
+
+// A square on the plane n.x = offset, centred at the point of the plane nearest `centre`,
+// facing +n (the solid side n.x <= offset lies behind it).
+void AddPlane(const Vec3& normal, double offset, const Vec3& centre, double half_size,
+              MeshWriter* out) {
+  const Vec3 n = normal.normalized();
+  const Vec3 c = centre - (n.dot(centre) - offset) * n;
+  const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = helper.cross(n).normalized() * half_size;   // u x v = n
+  const Vec3 v = n.cross(u);
+  const std::uint32_t a = out->Add(c - u - v, n), b = out->Add(c + u - v, n);
+  const std::uint32_t d = out->Add(c + u + v, n), e = out->Add(c - u + v, n);
+  out->Triangle(a, b, d);
+  out->Triangle(a, d, e);
+}
+
+}  // namespace
+
+std::string AppendShape(const Shape& shape, const Quat& body_from_shape_rotation,
+                        const Vec3& body_from_shape_translation, const Vec3& plane_centre,
+                        const TessellationParams& params, TriangleMesh* mesh, bool* has_plane) {
+  MeshWriter out(body_from_shape_rotation, body_from_shape_translation, mesh);
+  switch (shape.kind) {
+    case ShapeKind::kSphere:
+      AddCapsule(shape.radius, 0, params, &out);
+      return "";
+    case ShapeKind::kCapsule:
+      AddCapsule(shape.radius, 0.5 * shape.length, params, &out);
+      return "";
+    case ShapeKind::kCylinder:
+      AddCylinder(shape.radius, 0.5 * shape.length, params, &out);
+      return "";
+    case ShapeKind::kBox:
+      AddBox(shape.size, &out);
+      return "";
+    case ShapeKind::kPlane: {
+      // plane_centre is in the body frame; the plane itself is given in the shape frame.
+      const Vec3 centre_in_shape =
+          body_from_shape_rotation.conjugate() * (plane_centre - body_from_shape_translation);
+      AddPlane(shape.normal, shape.offset, centre_in_shape, params.plane_half_size, &out);
+      *has_plane = true;
+      return "";
+    }
+    case ShapeKind::kMesh:
+      return "mesh shapes are not supported yet";
+    case ShapeKind::kCompound:
+      for (const ShapeChild& child : shape.children) {
+        const Quat rotation = body_from_shape_rotation * child.rotation;
+        const Vec3 translation =
+            body_from_shape_rotation * child.position + body_from_shape_translation;
+        std::string error = AppendShape(child.shape, rotation, translation, plane_centre,
+                                        params, mesh, has_plane);
+        if (!error.empty()) return error;
+      }
+      return "";
+  }
+  return "unknown shape kind";
+}
+
+}  // namespace guidesim::render
