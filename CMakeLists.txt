@@ -37,6 +37,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(fcl 0.7 REQUIRED)      # not fcl.pc: it forces -std=c++11 (deps-probe.md)
+find_package(assimp REQUIRED)
+find_package(Qhull REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Link only OSMesa: linking libGL next to it breaks GL silently (deps-probe.md).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -45,11 +48,12 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 configure_file(lib/core/version.h.in ${CMAKE_BINARY_DIR}/generated/guidesim/version.h @ONLY)
 
 # lib/ modules, one-way dependencies from top to bottom:
-#   core -> math -> io -> scene -> sim -> render -> app
+#   core -> math -> io -> scene -> collision -> sim -> render -> app
 add_subdirectory(lib/core)
 add_subdirectory(lib/math)
 add_subdirectory(lib/io)
 add_subdirectory(lib/scene)
+add_subdirectory(lib/collision)
 add_subdirectory(lib/sim)
 add_subdirectory(lib/render)
 add_subdirectory(app)

@@ -11,6 +11,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(scene)
+add_subdirectory(collision)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(io)

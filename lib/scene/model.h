@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/diagnostics.h"
+#include "math/trimesh.h"
 #include "math/types.h"
 
 namespace guidesim {
@@ -34,6 +35,10 @@ struct MeshRef {
   std::string file;              // path resolved against the scene file's folder
   Vec3 scale{1, 1, 1};
   enum class Collision { kHull, kMesh } collision = Collision::kHull;
+  // Geometry read from `file` when the scene is loaded, scaled, in the body (or visual) frame.
+  std::shared_ptr<const TriMesh> triangles;
+  // Its convex hull (qhull), for `collision: hull` shapes; null otherwise.
+  std::shared_ptr<const TriMesh> hull;
 };
 
 struct ShapeChild;

@@ -1,0 +1,2 @@
+add_library(guidesim_collision collision.cpp)
+target_link_libraries(guidesim_collision PUBLIC guidesim_scene PRIVATE fcl guidesim_warnings)
