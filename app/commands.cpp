@@ -122,7 +122,6 @@ int RunCheck(const CheckArgs& args) {
     }
   }
   std::cout << "joints: " << m.joints.size() << "\n";
-  std::cout << "note: collisions and contacts are not simulated in this version\n";
   for (const Joint& j : m.joints) {
     const char* type = j.type == JointType::kHinge ? "hinge" : j.type == JointType::kBall ? "ball" : "fixed";
     std::cout << "  " << type << ": " << m.bodies[static_cast<size_t>(j.bodies[0])].name << " - "

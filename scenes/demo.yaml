@@ -1,9 +1,8 @@
-# The demo: five bodies thrown up from the same height, spinning as they fly, and caught
-# again at the end (no contacts yet: they follow pure ballistic arcs with full rigid rotation).
-# vy = 9.81 m/s brings each back to its starting height after duration = 2 s.
+# The demo: five bodies thrown up from the same height, spinning as they fly; they land on
+# the floor, bounce, tumble and come to rest.
 guidesim: 1
 name: demo
-duration: 2.0
+duration: 4.0
 timestep: 0.02
 substeps: 10
 fps: 30
@@ -14,8 +13,8 @@ render:
   background: {top: "#6f9fd8", bottom: "#dce8f4"}
   shadows: true
 camera:
-  position: [0, 1.4, 13]
-  look_at: [0, 3.0, 0]
+  position: [0, 2.6, 12]
+  look_at: [0, 1.2, 0]
   fov: 45
 lights:
   - {type: ambient, color: "#ffffff", intensity: 0.3}
@@ -35,25 +34,26 @@ bodies:
   - name: ball
     shape: {sphere: {radius: 0.45}}
     position: [-4.5, 1.0, 0]
-    velocity: [0.8, 9.81, 0]
+    velocity: [0.8, 6.0, 0]
+    restitution: 0.7
     material: red
   - name: brick
     shape: {box: {size: [1.0, 0.5, 0.7]}}
     position: [-2.2, 1.0, 0.5]
-    velocity: [0.4, 9.81, -0.2]
+    velocity: [0.4, 6.0, -0.2]
     angular_velocity: [40, 160, 90]
     material: gold
   - name: pill
     shape: {capsule: {radius: 0.25, length: 0.9}}
     position: [0, 1.0, 0]
-    velocity: [0, 9.81, 0.2]
+    velocity: [0, 6.0, 0.2]
     angular_velocity: [0, 30, 240]
     material: teal
   - name: drum
     shape: {cylinder: {radius: 0.4, length: 0.6}}
     rotation: {axis: [1, 0, 0], angle: 30}
     position: [2.2, 1.0, -0.5]
-    velocity: [-0.4, 9.81, 0.3]
+    velocity: [-0.4, 6.0, 0.3]
     angular_velocity: [200, 20, 0]
     material: blue
   - name: dumbbell
@@ -63,6 +63,6 @@ bodies:
         - {shape: {sphere: {radius: 0.25}}, position: [-0.6, 0, 0]}
         - {shape: {sphere: {radius: 0.25}}, position: [0.6, 0, 0]}
     position: [4.5, 1.0, 0]
-    velocity: [-0.8, 9.81, 0]
+    velocity: [-0.8, 6.0, 0]
     angular_velocity: [0, 60, 180]
     material: grey

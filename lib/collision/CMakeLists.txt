@@ -1,2 +1,3 @@
-add_library(guidesim_collision collision.cpp)
+# FCL is included by fcl_bridge.cpp only (its templates are heavy to compile).
+add_library(guidesim_collision collision.cpp narrowphase.cpp fcl_bridge.cpp)
 target_link_libraries(guidesim_collision PUBLIC guidesim_scene PRIVATE fcl guidesim_warnings)

@@ -332,19 +332,27 @@ bool OsMesaRenderer::BuildMeshes(std::string* error) {
   const Material default_material;
   for (size_t i = 0; i < model_.bodies.size(); ++i) {
     const Body& body = model_.bodies[i];
-    if (body.visual) {
-      *error = "body '" + body.name + "': visual meshes are not supported yet";
-      return false;
-    }
     Part part;
     part.body = static_cast<int>(i);
     part.is_static = body.is_static;
     const size_t first_vertex = mesh.vertices.size();
     part.first_index = static_cast<GLsizei>(mesh.indices.size());
     const Vec3 centre_in_body = body.rotation.conjugate() * (plane_centre_ - body.position);
-    const std::string shape_error =
-        render::AppendShape(body.shape, Quat::Identity(), Vec3::Zero(), centre_in_body, params,
-                            &mesh, &part.infinite);
+    std::string shape_error;
+    if (body.visual) {
+      // Render-only geometry, placed in the body frame, drawn instead of the shape.
+      const Visual& visual = *body.visual;
+      if (visual.mesh.triangles && !visual.mesh.triangles->triangles.empty()) {
+        render::AppendTriMesh(*visual.mesh.triangles, visual.rotation, visual.position, params,
+                              &mesh);
+      } else {
+        shape_error = "visual mesh '" + visual.mesh.file +
+                      "' has no triangles (its file was not loaded)";
+      }
+    } else {
+      shape_error = render::AppendShape(body.shape, Quat::Identity(), Vec3::Zero(),
+                                        centre_in_body, params, &mesh, &part.infinite);
+    }
     if (!shape_error.empty()) {
       *error = "body '" + body.name + "': " + shape_error;
       return false;

@@ -1,6 +1,7 @@
 #include "render/tessellate.h"
 
 #include <cmath>
+#include <utility>
 
 namespace guidesim::render {
 namespace {
@@ -122,6 +123,58 @@ void AddPlane(const Vec3& normal, double offset, const Vec3& centre, double half
 
 }  // namespace
 
+void AppendTriMesh(const TriMesh& triangles, const Quat& body_from_shape_rotation,
+                   const Vec3& body_from_shape_translation, const TessellationParams& params,
+                   TriangleMesh* mesh) {
+  MeshWriter out(body_from_shape_rotation, body_from_shape_translation, mesh);
+  const std::vector<Vec3>& vertices = triangles.vertices;
+  const size_t count = triangles.triangles.size();
+  // Area-weighted face normals (|cross| = twice the area) and their directions.
+  std::vector<Vec3> area_normal(count), direction(count);
+  for (size_t f = 0; f < count; ++f) {
+    const auto& t = triangles.triangles[f];
+    area_normal[f] = (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]);
+    const double n = area_normal[f].norm();
+    direction[f] = n > 0 ? Vec3(area_normal[f] / n) : Vec3::Zero();
+  }
+  // The triangles around each vertex, in increasing order (so that equal subsets give
+  // bit-identical sums below).
+  std::vector<std::vector<std::uint32_t>> around(vertices.size());
+  for (size_t f = 0; f < count; ++f) {
+    for (int k : triangles.triangles[f]) around[k].push_back(static_cast<std::uint32_t>(f));
+  }
+  const double cos_crease = std::cos(DegToRad(params.crease_angle_deg));
+  // Output vertices already made for a vertex: (normal, id).
+  std::vector<std::vector<std::pair<Vec3, std::uint32_t>>> made(vertices.size());
+  for (size_t f = 0; f < count; ++f) {
+    std::uint32_t ids[3];
+    for (int c = 0; c < 3; ++c) {
+      const int v = triangles.triangles[f][c];
+      Vec3 sum = Vec3::Zero();
+      for (std::uint32_t g : around[v]) {
+        if (g == f || direction[g].dot(direction[f]) >= cos_crease) sum += area_normal[g];
+      }
+      Vec3 normal = sum.norm() > 0 ? Vec3(sum.normalized()) : direction[f];
+      if (normal.isZero()) normal = Vec3::UnitY();  // a degenerate triangle in a degenerate fan
+      std::uint32_t id = 0;
+      bool found = false;
+      for (const auto& [n, existing] : made[v]) {
+        if (n == normal) {
+          id = existing;
+          found = true;
+          break;
+        }
+      }
+      if (!found) {
+        id = out.Add(vertices[v], normal);
+        made[v].emplace_back(normal, id);
+      }
+      ids[c] = id;
+    }
+    out.Triangle(ids[0], ids[1], ids[2]);
+  }
+}
+
 std::string AppendShape(const Shape& shape, const Quat& body_from_shape_rotation,
                         const Vec3& body_from_shape_translation, const Vec3& plane_centre,
                         const TessellationParams& params, TriangleMesh* mesh, bool* has_plane) {
@@ -148,7 +201,12 @@ std::string AppendShape(const Shape& shape, const Quat& body_from_shape_rotation
       return "";
     }
     case ShapeKind::kMesh:
-      return "mesh shapes are not supported yet";
+      if (!shape.mesh.triangles || shape.mesh.triangles->triangles.empty()) {
+        return "mesh '" + shape.mesh.file + "' has no triangles (its file was not loaded)";
+      }
+      AppendTriMesh(*shape.mesh.triangles, body_from_shape_rotation, body_from_shape_translation,
+                    params, mesh);
+      return "";
     case ShapeKind::kCompound:
       for (const ShapeChild& child : shape.children) {
         const Quat rotation = body_from_shape_rotation * child.rotation;

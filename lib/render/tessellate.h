@@ -25,14 +25,26 @@ struct TessellationParams {
   int sphere_stacks = 24;      // pole to pole (even)
   int cylinder_slices = 48;
   double plane_half_size = 100;  // half the edge of the quad drawn for a plane (unit: m)
+  // Meshes: an edge between triangles whose normals differ by more than this is drawn sharp
+  // (its vertices are split); below it the surface is shaded smooth (unit: degrees).
+  double crease_angle_deg = 40;
 };
 
 // Appends the triangles of `shape`, placed by bodyFromShape (rotation, translation), to *mesh.
 // `plane_centre` is the point (body frame) a plane quad is centred on after projection onto
-// the plane. Returns an empty string or an error message (mesh shapes are not supported).
+// the plane. Mesh shapes are drawn from MeshRef::triangles (AppendTriMesh). Returns an empty
+// string or an error message (a mesh shape whose geometry was not loaded).
 // *has_plane is set when the shape or one of its children is a plane.
 std::string AppendShape(const Shape& shape, const Quat& body_from_shape_rotation,
                         const Vec3& body_from_shape_translation, const Vec3& plane_centre,
                         const TessellationParams& params, TriangleMesh* mesh, bool* has_plane);
+
+// Appends `triangles` (shape frame), placed by bodyFromShape, to *mesh with normals split at
+// creases: each triangle corner gets the area-weighted normal of the triangles around its
+// vertex that lie within params.crease_angle_deg of the triangle itself, and corners with the
+// same vertex and normal share one vertex. A cube stays faceted, a sphere smooth.
+void AppendTriMesh(const TriMesh& triangles, const Quat& body_from_shape_rotation,
+                   const Vec3& body_from_shape_translation, const TessellationParams& params,
+                   TriangleMesh* mesh);
 
 }  // namespace guidesim::render

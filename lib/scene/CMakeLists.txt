@@ -1,2 +1,2 @@
 add_library(guidesim_scene model.cpp loader.cpp yaml_reader.cpp)
-target_link_libraries(guidesim_scene PUBLIC guidesim_math PRIVATE yaml-cpp guidesim_warnings)
+target_link_libraries(guidesim_scene PUBLIC guidesim_math PRIVATE guidesim_io yaml-cpp guidesim_warnings)

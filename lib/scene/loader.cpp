@@ -9,13 +9,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <system_error>
 
+#include "io/mesh.h"
 #include "scene/yaml_reader.h"
 
 namespace guidesim {
@@ -64,7 +67,13 @@ class SceneReader {
   void ReadBodies(const Val& v);
   void ReadBody(const Val& v, size_t index);
   bool ReadShape(const Val& v, const ShapeContext& ctx, Shape& out);
-  bool ReadMesh(const Val& v, bool allow_collision, const ShapeContext& ctx, MeshRef& out);
+  // `mesh_loc`: the `mesh` key, where problems with the file's geometry are reported.
+  bool ReadMesh(const Val& v, const FileLoc& mesh_loc, bool allow_collision,
+                const ShapeContext& ctx, MeshRef& out);
+  // Reads the geometry of `out.file` (scaled) into out.triangles, and out.hull for collision
+  // hull shapes; reports unreadable, empty and flat meshes, and open meshes on dynamic bodies.
+  bool LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc, const std::string& file,
+                        bool is_visual, const ShapeContext& ctx, MeshRef& out);
   bool ReadRotation(const Val& v, Quat& out);
   void ReadVisual(const Val& v, const FileLoc& key_loc, Body& body);
   void ReadActuators(const Val& v, Body& body, size_t body_index);
@@ -90,6 +99,17 @@ class SceneReader {
     std::string name;
   };
   std::vector<PendingRelative> pending_relative_;
+  // Meshes read so far, by resolved file and scale: a file used by many bodies is read, checked
+  // and hulled once, and its geometry shared.
+  struct CachedMesh {
+    std::string error;  // from ReadMeshFile
+    std::shared_ptr<const TriMesh> triangles;
+    MeshTopology topology;
+    bool hull_done = false;
+    std::string hull_error;
+    std::shared_ptr<const TriMesh> hull;
+  };
+  std::map<std::pair<std::string, std::array<double, 3>>, CachedMesh> mesh_cache_;
 };
 
 void SceneReader::ErrorTogether(const MapView& map, const MapView::Entry& a,
@@ -562,7 +582,7 @@ bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
     if (auto x = dims.Get("offset")) ok = r_.Number(*x, s.offset) && ok;
   } else if (form.key == "mesh") {
     s.kind = ShapeKind::kMesh;
-    ok = ReadMesh(fv, /*allow_collision=*/true, ctx, s.mesh) && ok;
+    ok = ReadMesh(fv, form.key_loc, /*allow_collision=*/true, ctx, s.mesh) && ok;
   } else {  // compound
     s.kind = ShapeKind::kCompound;
     if (ctx.in_compound) {
@@ -599,15 +619,16 @@ bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
   return ok;
 }
 
-bool SceneReader::ReadMesh(const Val& v, bool allow_collision, const ShapeContext& ctx,
-                           MeshRef& out) {
+bool SceneReader::ReadMesh(const Val& v, const FileLoc& mesh_loc, bool allow_collision,
+                           const ShapeContext& ctx, MeshRef& out) {
   std::vector<std::string> keys = {"file", "scale"};
   if (allow_collision) keys.push_back("collision");
   MapView map(r_, v, keys);
   if (!map.ok()) return false;
   bool ok = true;
+  bool file_ok = false;
+  std::string file;
   if (auto x = map.Require("file")) {
-    std::string file;
     if (r_.String(*x, file, "a file path")) {
       fs::path p(file);
       if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
@@ -619,6 +640,7 @@ bool SceneReader::ReadMesh(const Val& v, bool allow_collision, const ShapeContex
         ok = false;
       } else {
         out.file = p.string();
+        file_ok = true;
       }
     } else {
       ok = false;
@@ -651,7 +673,72 @@ bool SceneReader::ReadMesh(const Val& v, bool allow_collision, const ShapeContex
       ok = false;
     }
   }
+  if (ok && file_ok) {
+    ok = LoadMeshGeometry(v, mesh_loc, file, /*is_visual=*/!allow_collision, ctx, out);
+  }
   return ok;
+}
+
+bool SceneReader::LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc,
+                                   const std::string& file, bool is_visual,
+                                   const ShapeContext& ctx, MeshRef& out) {
+  const std::string what = std::string(is_visual ? "visual mesh '" : "mesh '") + file + "' ";
+  const auto key = std::make_pair(out.file, std::array<double, 3>{out.scale.x(), out.scale.y(),
+                                                                  out.scale.z()});
+  auto [it, is_new] = mesh_cache_.try_emplace(key);
+  CachedMesh& cached = it->second;
+  if (is_new) {
+    auto mesh = std::make_shared<TriMesh>();
+    cached.error = ReadMeshFile(out.file, out.scale, mesh.get());
+    if (cached.error.empty()) {
+      cached.topology = CheckTopology(*mesh);
+      if (cached.topology.closed() && SignedVolume(*mesh) < 0) FlipTriangles(mesh.get());
+      cached.triangles = std::move(mesh);
+    }
+  }
+  if (!cached.error.empty()) {
+    r_.ErrorInItem(v, mesh_loc, what + cached.error);
+    return false;
+  }
+  const MeshTopology& topology = cached.topology;
+  const bool dynamic = ctx.type_known && !ctx.is_static;
+  if (!is_visual && dynamic && !topology.closed()) {
+    std::string why;
+    if (topology.open_edges > 0) {
+      why = std::to_string(topology.open_edges) + " open edge" +
+            (topology.open_edges == 1 ? "" : "s");
+    }
+    if (topology.non_manifold_edges > 0) {
+      why += std::string(why.empty() ? "" : ", ") + std::to_string(topology.non_manifold_edges) +
+             " edge" + (topology.non_manifold_edges == 1 ? "" : "s") +
+             " shared by more than two triangles";
+    }
+    if (topology.flipped_edges > 0) {
+      why += std::string(why.empty() ? "" : ", ") + std::to_string(topology.flipped_edges) +
+             " edge" + (topology.flipped_edges == 1 ? "" : "s") +
+             " between triangles facing opposite ways";
+    }
+    r_.ErrorInItem(v, mesh_loc,
+                   what + "is not closed (" + why + "); a dynamic body needs a closed mesh");
+    return false;
+  }
+  if (!is_visual && out.collision == MeshRef::Collision::kHull) {
+    if (!cached.hull_done) {
+      cached.hull_done = true;
+      auto hull = std::make_shared<TriMesh>();
+      cached.hull_error = ConvexHull(cached.triangles->vertices, hull.get());
+      if (cached.hull_error.empty()) cached.hull = std::move(hull);
+    }
+    if (!cached.hull_error.empty()) {
+      r_.ErrorInItem(v, mesh_loc,
+                     what + "cannot be used with collision: hull: " + cached.hull_error +
+                         (dynamic ? "" : "; a static body can use collision: mesh"));
+      return false;
+    }
+    out.hull = cached.hull;
+  }
+  out.triangles = cached.triangles;
+  return true;
 }
 
 bool SceneReader::ReadRotation(const Val& v, Quat& out) {
@@ -714,7 +801,9 @@ void SceneReader::ReadVisual(const Val& v, const FileLoc& key_loc, Body& body) {
   Visual vis;
   vis.loc = key_loc;
   ShapeContext ctx;
-  if (auto x = map.Require("mesh")) ReadMesh(*x, /*allow_collision=*/false, ctx, vis.mesh);
+  if (auto x = map.Require("mesh")) {
+    ReadMesh(*x, map.Find("mesh")->key_loc, /*allow_collision=*/false, ctx, vis.mesh);
+  }
   if (auto x = map.Get("position")) r_.Vector(*x, vis.position);
   if (auto x = map.Get("rotation")) ReadRotation(*x, vis.rotation);
   body.visual = vis;
@@ -942,11 +1031,6 @@ LoadResult LoadFromText(const std::string& text, const std::string& file_name,
   return result;
 }
 
-void CollectMeshes(const Shape& s, std::vector<FileLoc>& out) {
-  if (s.kind == ShapeKind::kMesh) out.push_back(s.loc);
-  for (const ShapeChild& c : s.children) CollectMeshes(c.shape, out);
-}
-
 }  // namespace
 
 LoadResult LoadScene(const std::string& path, const LoadOptions& options) {
@@ -986,19 +1070,6 @@ void CheckSupported(const Model& model, Diagnostics& diagnostics) {
     if (b.actuators_loc) {
       add(*b.actuators_loc, who + "actuators are not supported yet (guidance lands in a later "
                                   "release)");
-    }
-    std::vector<FileLoc> meshes;
-    CollectMeshes(b.shape, meshes);
-    for (const FileLoc& loc : meshes) {
-      add(loc, who + "mesh shapes are not supported yet (they land in a later release)");
-    }
-    if (b.visual) {
-      add(b.visual->loc, who + "visual meshes are not supported yet (they land in a later "
-                               "release)");
-    }
-    if (b.spawn_time_loc) {
-      add(*b.spawn_time_loc, who + "spawn_time is not supported yet (it lands in a later "
-                                   "release)");
     }
     if (b.deformable_loc) {
       add(*b.deformable_loc, who + "deformable bodies are not supported yet (reserved for a "

@@ -9,6 +9,7 @@ std::vector<BodyPose> PosesOf(const World& world, const State& s) {
   for (size_t i = 0; i < s.bodies.size(); ++i) {
     poses[i].position = world.OriginPosition(i, s.bodies[i]);
     poses[i].rotation = s.bodies[i].q;
+    poses[i].visible = s.bodies[i].active;
   }
   return poses;
 }

@@ -1,5 +1,7 @@
 #include "sim/mass.h"
 
+#include "sim/mesh_mass.h"
+
 namespace guidesim {
 
 Mat3 ParallelAxis(const Mat3& inertia_com, double mass, const Vec3& d) {
@@ -64,8 +66,18 @@ MassProperties ShapeMassProperties(const Shape& shape, double density) {
       }
       break;
     }
+    case ShapeKind::kMesh: {
+      // collision: hull (the only form a dynamic body may have): the body behaves as its
+      // convex hull, so it weighs as its hull too. collision: mesh (static bodies, whose mass
+      // is never used): the triangles themselves when they enclose a volume.
+      const MeshRef& m = shape.mesh;
+      const TriMesh* solid = m.collision == MeshRef::Collision::kHull && m.hull
+                                 ? m.hull.get()
+                                 : m.triangles.get();
+      if (solid) p = MeshMassProperties(*solid, density);
+      break;
+    }
     case ShapeKind::kPlane:
-    case ShapeKind::kMesh:
       break;
   }
   return p;

@@ -11,8 +11,10 @@ struct MassProperties {
   Mat3 inertia = Mat3::Zero();   // inertia tensor about the centre of mass, body axes (kg m^2)
 };
 
-// Mass properties of `shape` at `density` (kg/m^3). Planes have none (they are static);
-// meshes are not supported yet and return zero mass.
+// Mass properties of `shape` at `density` (kg/m^3). Planes have none (they are static).
+// A mesh with collision: hull weighs as its convex hull (MeshRef::hull: the body behaves as
+// its hull); with collision: mesh as its triangles (sim/mesh_mass.h). A mesh whose geometry
+// was not loaded has none.
 MassProperties ShapeMassProperties(const Shape& shape, double density);
 
 // The body's mass properties: from its shape and density, or scaled to its `mass`.

@@ -21,6 +21,7 @@ void AppendTelemetryRows(const World& world, std::string* out) {
   const Model& model = world.model();
   for (size_t i = 0; i < state.bodies.size(); ++i) {
     const BodyState& b = state.bodies[i];
+    if (!b.active) continue;  // no rows before the body's spawn_time
     AppendNumber(state.time, out);
     *out += ',';
     *out += model.bodies[i].name;

@@ -6,15 +6,44 @@
 namespace guidesim {
 namespace {
 
+// Radius of a sphere about `centre` that holds the shape (unit: m).
+double BoundingRadius(const Shape& shape, const Vec3& centre) {
+  switch (shape.kind) {
+    case ShapeKind::kSphere: return centre.norm() + shape.radius;
+    case ShapeKind::kBox: return centre.norm() + 0.5 * shape.size.norm();
+    case ShapeKind::kCapsule: return centre.norm() + shape.radius + 0.5 * shape.length;
+    case ShapeKind::kCylinder:
+      return centre.norm() + std::hypot(shape.radius, 0.5 * shape.length);
+    case ShapeKind::kMesh: {
+      double r = 0;
+      if (shape.mesh.triangles) {
+        for (const Vec3& v : shape.mesh.triangles->vertices) r = std::max(r, (v - centre).norm());
+      }
+      return r;
+    }
+    case ShapeKind::kCompound: {
+      double r = 0;
+      for (const ShapeChild& c : shape.children) {
+        r = std::max(r, BoundingRadius(c.shape, c.rotation.conjugate() * (centre - c.position)));
+      }
+      return r;
+    }
+    case ShapeKind::kPlane: return 0;
+  }
+  return 0;
+}
+
 RigidInfo MakeRigidInfo(const Body& body) {
   RigidInfo info;
   info.is_static = body.is_static;
+  info.spawn_time = body.spawn_time;
   if (body.is_static) return info;
   const MassProperties p = BodyMassProperties(body);
   info.mass = p.mass;
   info.inv_mass = p.mass > 0 ? 1.0 / p.mass : 0.0;
   info.com_local = p.com;
   info.inertia_body = p.inertia;
+  info.bounding_radius = BoundingRadius(body.shape, p.com);
   // Principal axes: J = P diag(moments) P^T with P a proper rotation.
   Eigen::SelfAdjointEigenSolver<Mat3> eig(p.inertia);
   Mat3 P = eig.eigenvectors();
@@ -28,7 +57,7 @@ RigidInfo MakeRigidInfo(const Body& body) {
 
 }  // namespace
 
-World::World(const Model& model) : model_(model) {
+World::World(const Model& model) : model_(model), collision_(model) {
   h_ = model.timestep / model.substeps;
   info_.reserve(model.bodies.size());
   state_.bodies.reserve(model.bodies.size());
@@ -42,9 +71,17 @@ World::World(const Model& model) : model_(model) {
       s.v = body.velocity;
       s.w = body.angular_velocity;
     }
+    s.active = body.spawn_time <= 0;
     info_.push_back(info);
     state_.bodies.push_back(s);
+    friction_.push_back(body.friction);
+    restitution_.push_back(body.restitution);
   }
+  const size_t n = model.bodies.size();
+  poses_.resize(n);
+  query_.margins.resize(n);
+  query_.active.resize(n);
+  solver_bodies_.resize(n);
 }
 
 Vec3 World::OriginPosition(size_t i, const BodyState& s) const {
@@ -65,9 +102,10 @@ double World::KineticEnergy(size_t i) const {
 }
 
 // The paper's animation step (Figure 2). The guidance phases (sense, target, actuate) come
-// with the actuators; the loader refuses scenes with actuators until then. The physics runs
-// as `substeps` substeps of h = dt / substeps.
+// with the actuators; the loader refuses scenes with actuators until then. Contacts are
+// found once per timestep; the physics then runs `substeps` substeps of h = dt / substeps.
 void World::Step(const SubstepObserver& observer) {
+  DetectContacts();
   for (int k = 0; k < model_.substeps; ++k) {
     if (observer) {
       const State before = state_;
@@ -80,25 +118,112 @@ void World::Step(const SubstepObserver& observer) {
   ++state_.step;
 }
 
-// One physics substep: integrate every dynamic body (contacts come in the contacts issue).
-void World::Substep() {
+// Collision detection, once per timestep. Each body's margin covers how far its surface can
+// move in the step (|v| dt + |w| R dt, plus the step's gravity drift |g| dt^2 and 1 cm), so
+// the contacts found are speculative: points still apart within the margins become
+// non-penetration constraints that hold as soon as they would cross. This is what keeps a
+// fast body from tunnelling through a thin one, with no continuous detection.
+void World::DetectContacts() {
+  const double dt = model_.timestep;
+  const double drift = model_.gravity.norm() * dt * dt + 0.01;
   for (size_t i = 0; i < state_.bodies.size(); ++i) {
-    if (info_[i].is_static) continue;
-    BodyState& b = state_.bodies[i];
-    IntegrateLinear(b);
-    IntegrateAngular(i, b);
+    const BodyState& b = state_.bodies[i];
+    poses_[i].position = OriginPosition(i, b);
+    poses_[i].rotation = b.q;
+    query_.active[i] = b.active ? 1 : 0;
+    query_.margins[i] = info_[i].is_static
+                            ? 0.0
+                            : (b.v.norm() + b.w.norm() * info_[i].bounding_radius) * dt + drift;
   }
+  contacts_.clear();
+  collision_.FindContacts(poses_, query_, &contacts_);
+  LoadSolverBodies();
+  solver_.Prepare(contacts_, solver_bodies_, friction_, restitution_);
+}
+
+// Bodies whose spawn_time has come appear, at the first substep boundary at or after it,
+// with the pose and velocity the file gives. A body that appears inside a timestep takes
+// part in collision detection from the next timestep on.
+void World::SpawnBodies() {
+  for (size_t i = 0; i < state_.bodies.size(); ++i) {
+    BodyState& b = state_.bodies[i];
+    if (!b.active && info_[i].spawn_time <= state_.time + 1e-9 * h_) b.active = true;
+  }
+}
+
+void World::LoadSolverBodies() {
+  for (size_t i = 0; i < state_.bodies.size(); ++i) {
+    const BodyState& s = state_.bodies[i];
+    SolverBody& b = solver_bodies_[i];
+    b.x = s.x;
+    b.q = s.q;
+    b.v = s.v;
+    b.w = s.w;
+    const RigidInfo& info = info_[i];
+    if (info.is_static || !s.active || info.inv_mass == 0) {
+      b.inv_mass = 0;
+      b.inv_inertia.setZero();
+      continue;
+    }
+    b.inv_mass = info.inv_mass;
+    UpdateInverseInertia(i);
+  }
+}
+
+// I^-1 in world axes: R_wp diag(1/J) R_wp^T, with R_wp = worldFromPrincipal.
+void World::UpdateInverseInertia(size_t i) {
+  SolverBody& b = solver_bodies_[i];
+  const Mat3 R = (b.q * info_[i].body_from_principal).toRotationMatrix();
+  b.inv_inertia = R * info_[i].principal_moments.cwiseInverse().asDiagonal() * R.transpose();
+}
+
+void World::StoreSolverBodies() {
+  for (size_t i = 0; i < state_.bodies.size(); ++i) {
+    if (info_[i].is_static || !state_.bodies[i].active) continue;
+    BodyState& s = state_.bodies[i];
+    const SolverBody& b = solver_bodies_[i];
+    s.x = b.x;
+    s.q = b.q;
+    s.v = b.v;
+    s.w = b.w;
+  }
+}
+
+// One physics substep (the soft step, see contact_solver.h):
+//   kick:      v += h g for every dynamic body;
+//   solve:     warm start, then one sweep of the contacts with the push-out bias;
+//   drift:     integrate the positions and orientations with the solved velocities (exact
+//              free rotation, gyroscopic term included);
+//   relax:     one sweep without the bias, then restitution for the impacts of this substep.
+// A body without contacts moves exactly as the free integrator says.
+void World::Substep() {
+  LoadSolverBodies();
+  for (size_t i = 0; i < solver_bodies_.size(); ++i) {
+    if (solver_bodies_[i].inv_mass > 0) solver_bodies_[i].v += h_ * model_.gravity;
+  }
+  const bool contacts = !solver_.contacts().empty();
+  if (contacts) {
+    solver_.WarmStart(&solver_bodies_);
+    solver_.Solve(&solver_bodies_, h_, /*use_bias=*/true);
+  }
+  for (size_t i = 0; i < solver_bodies_.size(); ++i) {
+    SolverBody& b = solver_bodies_[i];
+    if (b.inv_mass == 0) continue;
+    b.x += h_ * b.v;
+    IntegrateAngular(i, b);
+    if (contacts) UpdateInverseInertia(i);
+  }
+  if (contacts) {
+    solver_.Solve(&solver_bodies_, h_, /*use_bias=*/false);
+    solver_.Restitution(&solver_bodies_);
+    state_.contacts_max = std::max(state_.contacts_max, solver_.ActiveCount());
+  }
+  StoreSolverBodies();
   ++state_.substep;
   // From the count, never accumulated. Dividing by the substep rate (an exact integer for
   // the usual timesteps) gives the correctly rounded time, so 0.22 s reads "0.22".
   state_.time = static_cast<double>(state_.substep) / (model_.substeps / model_.timestep);
-}
-
-// Semi-implicit (symplectic) Euler: v += h g, then x += h v. For a constant acceleration a
-// this gives after n substeps x = x0 + v0 t + a t^2 / 2 + a h t / 2 (first order in h).
-void World::IntegrateLinear(BodyState& b) const {
-  b.v += h_ * model_.gravity;
-  b.x += h_ * b.v;
+  SpawnBodies();
 }
 
 // Torque-free rotation over h, gyroscopic term included. Isotropic bodies rotate about their
@@ -107,7 +232,7 @@ void World::IntegrateLinear(BodyState& b) const {
 // into its three principal terms, each of which is an exact rotation about one principal axis,
 // composed as 1(h/2) 2(h/2) 3(h) 2(h/2) 1(h/2). Every sub-flow keeps the world angular momentum
 // exactly, and the energy error stays bounded at O(h^2) with no drift.
-void World::IntegrateAngular(size_t i, BodyState& b) const {
+void World::IntegrateAngular(size_t i, SolverBody& b) const {
   const RigidInfo& info = info_[i];
   if (info.isotropic) {
     b.q = (QuatFromRotationVector(b.w * h_) * b.q).normalized();

@@ -5,8 +5,10 @@
 #include <functional>
 #include <vector>
 
+#include "collision/collision.h"
 #include "math/types.h"
 #include "scene/model.h"
+#include "sim/contact_solver.h"
 #include "sim/mass.h"
 
 namespace guidesim {
@@ -21,6 +23,8 @@ struct RigidInfo {
   Vec3 principal_moments{0, 0, 0};   // eigenvalues of inertia_body (kg m^2)
   Quat body_from_principal = Quat::Identity();  // principal axes expressed in the body frame
   bool isotropic = false;        // all principal moments equal (spheres, cubes)
+  double bounding_radius = 0;    // of the shape about the centre of mass (unit: m)
+  double spawn_time = 0;         // (unit: s)
 };
 
 struct BodyState {
@@ -28,6 +32,7 @@ struct BodyState {
   Quat q = Quat::Identity();     // worldFromBody
   Vec3 v{0, 0, 0};               // linear velocity of the centre of mass, world (unit: m/s)
   Vec3 w{0, 0, 0};               // angular velocity, world (unit: rad/s)
+  bool active = true;            // false before the body's spawn_time
 };
 
 struct State {
@@ -35,6 +40,7 @@ struct State {
   std::int64_t step = 0;         // control timesteps done since t = 0
   double time = 0;               // substep / (substeps / dt), from the count (unit: s)
   std::vector<BodyState> bodies;
+  int contacts_max = 0;          // most contact points pushing in one substep so far
 };
 
 class World {
@@ -59,15 +65,30 @@ class World {
   // One control timestep dt = model.timestep, made of model.substeps physics substeps.
   void Step(const SubstepObserver& observer = nullptr);
 
+  // The contacts found at the start of the last timestep (world points and normals).
+  const std::vector<Contact>& contacts() const { return contacts_; }
+
  private:
+  void DetectContacts();
   void Substep();
-  void IntegrateLinear(BodyState& b) const;
-  void IntegrateAngular(size_t i, BodyState& b) const;
+  void SpawnBodies();
+  void IntegrateAngular(size_t i, SolverBody& b) const;
+  void LoadSolverBodies();
+  void UpdateInverseInertia(size_t i);
+  void StoreSolverBodies();
 
   const Model& model_;
   std::vector<RigidInfo> info_;
   State state_;
   double h_ = 0;                 // physics substep length (unit: s)
+  CollisionWorld collision_;
+  std::vector<double> friction_, restitution_;
+  // Scratch, reused every step.
+  std::vector<CollisionPose> poses_;
+  ContactQuery query_;
+  std::vector<Contact> contacts_;
+  ContactSolver solver_;
+  std::vector<SolverBody> solver_bodies_;
 };
 
 }  // namespace guidesim

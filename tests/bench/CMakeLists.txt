@@ -7,3 +7,8 @@ add_executable(bench_png bench_png.cpp)
 target_compile_definitions(bench_png PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_png PRIVATE benchmark::benchmark guidesim_render guidesim_sim guidesim_io
   guidesim_warnings)
+
+add_executable(bench_collision bench_collision.cpp)
+# fcl too: the benchmark compares against FCL's broadphase and box-box.
+target_link_libraries(bench_collision PRIVATE benchmark::benchmark guidesim_collision fcl
+  guidesim_warnings)

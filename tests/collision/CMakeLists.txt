@@ -1,0 +1,1 @@
+guidesim_test(collision_test SOURCES collision_test.cpp LIBS guidesim_collision)

@@ -1,4 +1,5 @@
 guidesim_test(render_test SOURCES render_test.cpp LIBS guidesim_render guidesim_io)
+guidesim_test(render_mesh_test SOURCES mesh_render_test.cpp LIBS guidesim_render guidesim_io)
 
 # Writes preview PNGs of the test scenes (render_preview OUT_DIR); not registered as a test.
 add_executable(render_preview preview.cpp)

@@ -373,7 +373,7 @@ TEST(render, OptionsFromModelCopyTheRenderBlock) {
   EXPECT_FALSE(options.shadows);
 }
 
-TEST(render, RejectsMeshShapes) {
+TEST(render, RejectsMeshShapesWithoutGeometry) {
   Model model = SingleSphereScene(Vec3::Zero(), 1);
   Shape mesh;
   mesh.kind = ShapeKind::kMesh;
@@ -382,7 +382,7 @@ TEST(render, RejectsMeshShapes) {
   std::string error;
   EXPECT_EQ(Renderer::Create(model, RenderOptions::FromModel(model), &error), nullptr);
   EXPECT_NE(error.find("bunny"), std::string::npos) << error;
-  EXPECT_NE(error.find("mesh shapes are not supported yet"), std::string::npos) << error;
+  EXPECT_NE(error.find("mesh 'bunny.obj' has no triangles"), std::string::npos) << error;
 }
 
 TEST(render, RejectsBadOptionsAndPoseCounts) {

@@ -164,8 +164,20 @@ class scene_files : public ::testing::Test {
            ("guidesim_scene_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_ / "assets");
-    std::ofstream(dir_ / "assets" / "bird.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-    std::ofstream(dir_ / "assets" / "rock.stl") << "solid x\nendsolid x\n";
+    // Meshes are read when the scene loads: small closed tetrahedra (OBJ and ASCII STL).
+    std::ofstream(dir_ / "assets" / "bird.obj")
+        << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    std::ofstream(dir_ / "assets" / "rock.stl")
+        << "solid x\n"
+           "facet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\n"
+           "endloop\nendfacet\n"
+           "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\n"
+           "endloop\nendfacet\n"
+           "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\nvertex 0 1 0\n"
+           "endloop\nendfacet\n"
+           "facet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 1\n"
+           "endloop\nendfacet\n"
+           "endsolid x\n";
   }
   void TearDown() override {
     std::error_code ec;
@@ -468,21 +480,12 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
     int line;
     std::string message;
   };
-  const int child_mesh_line = LineOf(text, "- shape: {mesh: {file: assets/bird.obj}}");
   const int first_joint = LineOf(text, "  - type: hinge");
   const std::vector<Expected> expected = {
       {LineOf(text, "overlay: [paths"),
        "render.overlay: overlays are not supported yet (they land with the guidance)"},
-      {LineOf(text, "spawn_time: 0.5"),
-       "body 'bird': spawn_time is not supported yet (it lands in a later release)"},
-      {LineOf(text, "visual:"),
-       "body 'bird': visual meshes are not supported yet (they land in a later release)"},
       {LineOf(text, "actuators:"),
        "body 'bird': actuators are not supported yet (guidance lands in a later release)"},
-      {LineOf(text, "shape: {mesh: {file: assets/rock.stl"),
-       "body 'rock': mesh shapes are not supported yet (they land in a later release)"},
-      {child_mesh_line,
-       "body 'toy': mesh shapes are not supported yet (they land in a later release)"},
       {LineOf(text, "deformable:"),
        "body 'jelly': deformable bodies are not supported yet (reserved for a later version of "
        "the format)"},
@@ -496,11 +499,9 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
     EXPECT_EQ(d.loc.line, expected[i].line) << i << ": " << d.message;
     EXPECT_EQ(d.message, expected[i].message);
   }
-  // Columns: at the key for body parts, at the mesh node inside shapes.
-  EXPECT_EQ(r.diagnostics.Items()[3].loc.col, 5);                               // actuators:
-  EXPECT_EQ(r.diagnostics.Items()[4].loc.col, 13);                              // {mesh: ...
-  EXPECT_EQ(r.diagnostics.Items()[5].loc.col, 19);                              // child {mesh
-  EXPECT_EQ(r.diagnostics.Items()[7].loc.col, 5);                               // type: hinge
+  // Columns: at the key for body parts. (Mesh shapes and visual meshes are supported.)
+  EXPECT_EQ(r.diagnostics.Items()[1].loc.col, 5);                               // actuators:
+  EXPECT_EQ(r.diagnostics.Items()[3].loc.col, 5);                               // type: hinge
 }
 
 TEST_F(scene_files, SupportedSceneLoadsWithChecksOn) {
@@ -508,13 +509,17 @@ TEST_F(scene_files, SupportedSceneLoadsWithChecksOn) {
   EXPECT_TRUE(r.model) << r.diagnostics.Format();
 }
 
-TEST_F(scene_files, SpawnTimeIsRefusedWheneverGiven) {
-  const LoadResult r = Load(OneBody("    shape: {sphere: {radius: 1}}\n    spawn_time: 0\n"), true);
-  EXPECT_FALSE(r.model);
-  ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
-  EXPECT_EQ(r.diagnostics.Format(),
-            "scene.yaml:6:5: error: body 'ball': spawn_time is not supported yet (it lands in a "
-            "later release)\n");
+TEST_F(scene_files, SpawnTimeIsAccepted) {
+  const LoadResult r =
+      Load(OneBody("    shape: {sphere: {radius: 1}}\n    spawn_time: 1.5\n"), true);
+  ASSERT_TRUE(r.model) << r.diagnostics.Format();
+  EXPECT_DOUBLE_EQ(r.model->bodies[0].spawn_time, 1.5);
+  const LoadResult bad =
+      Load(OneBody("    shape: {sphere: {radius: 1}}\n    spawn_time: -1\n"), true);
+  EXPECT_FALSE(bad.model);
+  EXPECT_NE(bad.diagnostics.Format().find("scene.yaml:6:17: error: body 'ball': spawn_time"),
+            std::string::npos)
+      << bad.diagnostics.Format();
 }
 
 TEST_F(scene_files, MeshFileResolvesAgainstTheSceneFolder) {

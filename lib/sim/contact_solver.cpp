@@ -1,0 +1,191 @@
+#include "sim/contact_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace guidesim {
+namespace {
+
+// Inverse effective mass of body `b` for an impulse along unit n at offset r:
+// 1/m + (r x n)^T I^-1 (r x n).
+double InverseMassAlong(const SolverBody& b, const Vec3& r, const Vec3& n) {
+  if (b.inv_mass == 0) return 0;
+  const Vec3 rn = r.cross(n);
+  return b.inv_mass + rn.dot(b.inv_inertia * rn);
+}
+
+double EffectiveMass(const SolverBody& a, const Vec3& ra, const SolverBody& b, const Vec3& rb,
+                     const Vec3& n) {
+  const double k = InverseMassAlong(a, ra, n) + InverseMassAlong(b, rb, n);
+  return k > 0 ? 1.0 / k : 0.0;
+}
+
+// Applies -P to a at ra and +P to b at rb.
+void ApplyImpulse(SolverBody& a, const Vec3& ra, SolverBody& b, const Vec3& rb, const Vec3& P) {
+  if (a.inv_mass > 0) {
+    a.v -= a.inv_mass * P;
+    a.w -= a.inv_inertia * ra.cross(P);
+  }
+  if (b.inv_mass > 0) {
+    b.v += b.inv_mass * P;
+    b.w += b.inv_inertia * rb.cross(P);
+  }
+}
+
+Vec3 RelativeVelocity(const SolverBody& a, const Vec3& ra, const SolverBody& b, const Vec3& rb) {
+  return (b.v + b.w.cross(rb)) - (a.v + a.w.cross(ra));
+}
+
+// Tangents of n: a fixed choice from n alone, so the same contact gets the same basis.
+void Tangents(const Vec3& n, Vec3* t1, Vec3* t2) {
+  const Vec3 other = std::abs(n.x()) < 0.57735 ? Vec3::UnitX() : Vec3::UnitY();
+  *t1 = n.cross(other).normalized();
+  *t2 = n.cross(*t1);
+}
+
+// Box2D's b2MakeSoft: a spring of `hertz` with damping ratio `zeta`, for substep h.
+struct Softness {
+  double bias_rate, mass_scale, impulse_scale;
+};
+Softness MakeSoft(double hertz, double zeta, double h) {
+  const double omega = 2 * kPi * hertz;
+  const double a1 = 2 * zeta + h * omega;
+  const double a2 = h * omega * a1;
+  const double a3 = 1 / (1 + a2);
+  return {omega / a1, a2 * a3, a3};
+}
+
+constexpr double kWarmStartMatch = 0.02;  // material points this close are the same (unit: m)
+
+}  // namespace
+
+void ContactSolver::Prepare(const std::vector<Contact>& contacts,
+                            const std::vector<SolverBody>& bodies,
+                            const std::vector<double>& friction,
+                            const std::vector<double>& restitution) {
+  previous_.swap(contacts_);
+  contacts_.clear();
+  contacts_.reserve(contacts.size());
+  size_t prev = 0;  // both lists are sorted by (a, b): walk them together
+  for (const Contact& c : contacts) {
+    const SolverBody& A = bodies[static_cast<size_t>(c.body_a)];
+    const SolverBody& B = bodies[static_cast<size_t>(c.body_b)];
+    SolverContact s;
+    s.a = c.body_a;
+    s.b = c.body_b;
+    s.n = c.normal;
+    Tangents(s.n, &s.t1, &s.t2);
+    s.ra = c.point_a - A.x;
+    s.rb = c.point_b - B.x;
+    s.ra_local = A.q.conjugate() * s.ra;
+    s.rb_local = B.q.conjugate() * s.rb;
+    s.normal_mass = EffectiveMass(A, s.ra, B, s.rb, s.n);
+    s.tangent_mass1 = EffectiveMass(A, s.ra, B, s.rb, s.t1);
+    s.tangent_mass2 = EffectiveMass(A, s.ra, B, s.rb, s.t2);
+    const size_t ia = static_cast<size_t>(c.body_a), ib = static_cast<size_t>(c.body_b);
+    s.friction = std::sqrt(friction[ia] * friction[ib]);
+    s.restitution = std::max(restitution[ia], restitution[ib]);
+    // Warm start from the previous timestep's contact at the same material point.
+    auto before = [&](const SolverContact& p) {
+      return p.a < s.a || (p.a == s.a && p.b < s.b);
+    };
+    while (prev < previous_.size() && before(previous_[prev])) ++prev;
+    for (size_t k = prev; k < previous_.size() && previous_[k].a == s.a && previous_[k].b == s.b;
+         ++k) {
+      const SolverContact& p = previous_[k];
+      if ((p.ra_local - s.ra_local).norm() < kWarmStartMatch &&
+          (p.rb_local - s.rb_local).norm() < kWarmStartMatch && p.n.dot(s.n) > 0.95) {
+        s.lambda_n = p.lambda_n;
+        const Vec3 tangential = p.lambda_t1 * p.t1 + p.lambda_t2 * p.t2;
+        s.lambda_t1 = tangential.dot(s.t1);
+        s.lambda_t2 = tangential.dot(s.t2);
+        break;
+      }
+    }
+    contacts_.push_back(s);
+  }
+}
+
+void ContactSolver::WarmStart(std::vector<SolverBody>* bodies) const {
+  for (const SolverContact& c : contacts_) {
+    const Vec3 P = c.lambda_n * c.n + c.lambda_t1 * c.t1 + c.lambda_t2 * c.t2;
+    if (P.squaredNorm() == 0) continue;
+    ApplyImpulse((*bodies)[static_cast<size_t>(c.a)], c.ra, (*bodies)[static_cast<size_t>(c.b)],
+                 c.rb, P);
+  }
+}
+
+void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
+  // Box2D's rule: the spring may not be faster than a quarter of the substep rate.
+  const Softness soft =
+      MakeSoft(std::min(settings_.contact_hertz, 0.25 / h), settings_.damping_ratio, h);
+  for (SolverContact& c : contacts_) {
+    SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
+    SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
+    // Current separation of the two material points along the normal.
+    const double s = c.n.dot((B.x + B.q * c.rb_local) - (A.x + A.q * c.ra_local));
+    double bias = 0, mass_scale = 1, impulse_scale = 0;
+    if (s > 0) {
+      bias = s / h;  // speculative: the gap may close within this substep, no more
+    } else if (use_bias) {
+      bias = std::max(soft.bias_rate * s, -settings_.max_push_speed);
+      mass_scale = soft.mass_scale;
+      impulse_scale = soft.impulse_scale;
+    }
+    // Non-penetration: the normal impulse stays >= 0 (it pushes, never pulls).
+    const double vn = c.n.dot(RelativeVelocity(A, c.ra, B, c.rb));
+    const double dn = -c.normal_mass * mass_scale * (vn + bias) - impulse_scale * c.lambda_n;
+    const double new_n = std::max(c.lambda_n + dn, 0.0);
+    const double applied_n = new_n - c.lambda_n;
+    if (c.lambda_n == 0 && new_n > 0 && c.max_lambda_n == 0) {
+      c.approach_speed = vn;  // the first substep that pushes: the impact's speed
+    }
+    c.lambda_n = new_n;
+    c.max_lambda_n = std::max(c.max_lambda_n, new_n);
+    if (applied_n != 0) ApplyImpulse(A, c.ra, B, c.rb, applied_n * c.n);
+
+    // Coulomb friction, static and dynamic with one coefficient: the tangential impulse
+    // removes the sliding velocity while it stays inside the cone |lambda_t| <= mu lambda_n.
+    const Vec3 dv = RelativeVelocity(A, c.ra, B, c.rb);
+    double t1 = c.lambda_t1 - c.tangent_mass1 * c.t1.dot(dv);
+    double t2 = c.lambda_t2 - c.tangent_mass2 * c.t2.dot(dv);
+    const double limit = c.friction * c.lambda_n;
+    const double len = std::hypot(t1, t2);
+    if (len > limit) {
+      const double k = len > 0 ? limit / len : 0;
+      t1 *= k;
+      t2 *= k;
+    }
+    const Vec3 Pt = (t1 - c.lambda_t1) * c.t1 + (t2 - c.lambda_t2) * c.t2;
+    c.lambda_t1 = t1;
+    c.lambda_t2 = t2;
+    if (Pt.squaredNorm() != 0) ApplyImpulse(A, c.ra, B, c.rb, Pt);
+  }
+}
+
+void ContactSolver::Restitution(std::vector<SolverBody>* bodies) {
+  for (SolverContact& c : contacts_) {
+    // Once per impact: the contact's first pushing substep recorded its approach speed.
+    if (c.restitution == 0 || c.approach_speed > -settings_.restitution_threshold ||
+        c.max_lambda_n == 0) {
+      continue;
+    }
+    SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
+    SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
+    const double vn = c.n.dot(RelativeVelocity(A, c.ra, B, c.rb));
+    const double dn = -c.normal_mass * (vn + c.restitution * c.approach_speed);
+    const double new_n = std::max(c.lambda_n + dn, 0.0);
+    const double applied = new_n - c.lambda_n;
+    c.lambda_n = new_n;
+    c.approach_speed = 0;  // done
+    if (applied != 0) ApplyImpulse(A, c.ra, B, c.rb, applied * c.n);
+  }
+}
+
+int ContactSolver::ActiveCount() const {
+  int n = 0;
+  for (const SolverContact& c : contacts_) n += c.max_lambda_n > 0 ? 1 : 0;
+  return n;
+}
+
+}  // namespace guidesim
