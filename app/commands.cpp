@@ -179,7 +179,8 @@ int RunSimulate(const SimulateArgs& args) {
     char line[256];
     std::snprintf(line, sizeof line, "stats: steps=%lld wall_s=%.6f ms_per_step=%.6f contacts_max=%d",
                   static_cast<long long>(steps), wall,
-                  steps > 0 ? 1000.0 * wall / static_cast<double>(steps) : 0.0, 0);
+                  steps > 0 ? 1000.0 * wall / static_cast<double>(steps) : 0.0,
+                  world.state().contacts_max);
     std::cout << line << "\n";
   }
   return kExitOk;

@@ -346,10 +346,20 @@ struct CollisionWorld::Impl {
     return p;
   }
 
+  // The radius of curvature of geom g's surface at any contact: its whole surface is that
+  // far from a material centre (a point for spheres, the axis segment for capsules); 0 for
+  // flat faces, edges, corners and the other shapes.
+  double RoundRadius(int g) const {
+    if (geoms[g].type != GeomType::kConvex) return 0;
+    const ConvexGeom& c = geoms[g].convex;
+    return c.kind == GeomKind::kSphere || c.kind == GeomKind::kCapsule ? c.radius : 0;
+  }
+
   void Emit(int ga, int gb, std::vector<Contact>* out) {
     // pts hold contacts of geom ga (first) vs gb: reversed when needed so that a < b.
     const int ba = geoms[ga].body, bb = geoms[gb].body;
     const bool flip = ba > bb;
+    const double round_ga = RoundRadius(ga), round_gb = RoundRadius(gb);
     for (const ContactPoint& c : pts) {
       Contact k;
       if (!flip) {
@@ -358,12 +368,16 @@ struct CollisionWorld::Impl {
         k.normal = c.normal;
         k.point_a = c.pa;
         k.point_b = c.pb;
+        k.round_a = round_ga;
+        k.round_b = round_gb;
       } else {
         k.body_a = bb;
         k.body_b = ba;
         k.normal = -c.normal;
         k.point_a = c.pb;
         k.point_b = c.pa;
+        k.round_a = round_gb;
+        k.round_b = round_ga;
       }
       k.separation = c.sep;
       out->push_back(k);

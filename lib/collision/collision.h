@@ -29,6 +29,11 @@ struct Contact {
   // (point_b - point_a) . normal: negative when the bodies overlap by that depth, positive
   // (up to the margin) for a speculative contact between bodies still apart (unit: m).
   double separation = 0;
+  // Radius of curvature of each surface at the point (spheres, capsules; else 0): the point
+  // stays at this distance from a material centre, point_a - round_a n (point_b + round_b n),
+  // as the body rolls, which keeps a rolling ball from sinking within a timestep (unit: m).
+  double round_a = 0;
+  double round_b = 0;
 };
 
 // Options for one query.

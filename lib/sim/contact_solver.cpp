@@ -77,8 +77,9 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
     Tangents(s.n, &s.t1, &s.t2);
     s.ra = c.point_a - A.x;
     s.rb = c.point_b - B.x;
-    s.ra_local = A.q.conjugate() * s.ra;
-    s.rb_local = B.q.conjugate() * s.rb;
+    s.ca_local = A.q.conjugate() * (s.ra - c.round_a * s.n);
+    s.cb_local = B.q.conjugate() * (s.rb + c.round_b * s.n);
+    s.round = c.round_a + c.round_b;
     s.normal_mass = EffectiveMass(A, s.ra, B, s.rb, s.n);
     s.tangent_mass1 = EffectiveMass(A, s.ra, B, s.rb, s.t1);
     s.tangent_mass2 = EffectiveMass(A, s.ra, B, s.rb, s.t2);
@@ -93,8 +94,8 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
     for (size_t k = prev; k < previous_.size() && previous_[k].a == s.a && previous_[k].b == s.b;
          ++k) {
       const SolverContact& p = previous_[k];
-      if ((p.ra_local - s.ra_local).norm() < kWarmStartMatch &&
-          (p.rb_local - s.rb_local).norm() < kWarmStartMatch && p.n.dot(s.n) > 0.95) {
+      if ((p.ca_local - s.ca_local).norm() < kWarmStartMatch &&
+          (p.cb_local - s.cb_local).norm() < kWarmStartMatch && p.n.dot(s.n) > 0.95) {
         s.lambda_n = p.lambda_n;
         const Vec3 tangential = p.lambda_t1 * p.t1 + p.lambda_t2 * p.t2;
         s.lambda_t1 = tangential.dot(s.t1);
@@ -123,7 +124,7 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
     SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
     // Current separation of the two material points along the normal.
-    const double s = c.n.dot((B.x + B.q * c.rb_local) - (A.x + A.q * c.ra_local));
+    const double s = c.n.dot((B.x + B.q * c.cb_local) - (A.x + A.q * c.ca_local)) - c.round;
     double bias = 0, mass_scale = 1, impulse_scale = 0;
     if (s > 0) {
       bias = s / h;  // speculative: the gap may close within this substep, no more
@@ -150,7 +151,7 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
     double t1 = c.lambda_t1 - c.tangent_mass1 * c.t1.dot(dv);
     double t2 = c.lambda_t2 - c.tangent_mass2 * c.t2.dot(dv);
     const double limit = c.friction * c.lambda_n;
-    const double len = std::hypot(t1, t2);
+    const double len = std::sqrt(t1 * t1 + t2 * t2);  // not hypot: 12% of the step
     if (len > limit) {
       const double k = len > 0 ? limit / len : 0;
       t1 *= k;

@@ -35,9 +35,14 @@ struct SolverContact {
   int a = -1, b = -1;
   Vec3 n{0, 1, 0};                 // world normal from a to b, fixed for the timestep
   Vec3 t1{1, 0, 0}, t2{0, 0, 1};   // tangents, n x t1 = t2
-  Vec3 ra_local{0, 0, 0};          // material point on a, body frame, from a's centre (m)
-  Vec3 rb_local{0, 0, 0};          // material point on b
-  Vec3 ra{0, 0, 0}, rb{0, 0, 0};   // the same in world axes at the timestep start (m)
+  // Material points of a and b (body frame, from the centre of mass) whose distance along n,
+  // less round_a + round_b, is the separation: the contact points themselves, or for round
+  // surfaces their centres of curvature, so that rolling keeps the right distance (m).
+  Vec3 ca_local{0, 0, 0};
+  Vec3 cb_local{0, 0, 0};
+  double round = 0;                // round_a + round_b of the contact (m)
+  Vec3 ra{0, 0, 0}, rb{0, 0, 0};   // contact points from each centre of mass, world, at the
+                                   // timestep start: where the impulses act (m)
   double normal_mass = 0;          // 1 / (w_a + w_b) along n (unit: kg)
   double tangent_mass1 = 0, tangent_mass2 = 0;
   double friction = 0.5;           // the pair's combined coefficient (geometric mean)

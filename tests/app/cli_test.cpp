@@ -146,8 +146,14 @@ TEST(Cli, SimulateWritesTheTelemetryCsv) {
   ASSERT_EQ(first_rows.size(), 3u);
   EXPECT_EQ(first_rows[1].rfind("0,ball,-1,1,0,1,0,0,0,1,3,0,0,0,0,", 0), 0u) << first_rows[1];
   EXPECT_TRUE(std::regex_search(
-      r.out, std::regex(R"(stats: steps=25 wall_s=[0-9.]+ ms_per_step=[0-9.]+ contacts_max=0\n$)")))
+      r.out, std::regex(R"(stats: steps=25 wall_s=[0-9.]+ ms_per_step=[0-9.]+ contacts_max=\d+\n$)")))
       << r.out;
+}
+
+TEST(Cli, StatsCountTheContacts) {
+  const CmdResult r = Guidesim("simulate " + kData + "rest.yaml --stats");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("contacts_max=4\n"), std::string::npos) << r.out;
 }
 
 TEST(Cli, SimulateIsDeterministic) {

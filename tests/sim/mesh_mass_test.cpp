@@ -138,3 +138,22 @@ TEST(mesh_mass, HullShapeWeighsAsItsHull) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// The convex hull (qhull) of the cube mesh, as a `collision: hull` body uses it, has the
+// mass properties of the box shape.
+TEST(mesh_mass, HullOfTheCubeMeshEqualsTheBoxShape) {
+  const TriMesh cube = Asset("cube.obj");
+  TriMesh hull;
+  ASSERT_EQ(ConvexHull(cube.vertices, &hull), "");
+  const MassProperties h = MeshMassProperties(hull, 500);
+  const MassProperties box = ShapeMassProperties(BoxShape(Vec3::Ones()), 500);
+  EXPECT_NEAR(h.mass, box.mass, 1e-9);
+  EXPECT_LT(h.com.norm(), 1e-9);
+  ExpectMatNear(h.inertia, box.inertia, 1e-9);
+}
+
+}  // namespace
+}  // namespace guidesim
