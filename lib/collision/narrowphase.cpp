@@ -719,11 +719,24 @@ void Project(const std::vector<Vec3>& v, const Vec3& L, double* lo, double* hi) 
   *hi = b;
 }
 
+void ViaFcl(const Placed& a, const Placed& b, double margin, Scratch* s,
+            std::vector<ContactPoint>* out);
+
+// SAT costs (axes) x (vertices projected on each). Above this, FCL's GJK/EPA plus clipping is
+// faster: the hull of the torus asset against one floor triangle took 0.1 ms by SAT.
+constexpr size_t kMaxSatWork = 50000;
+
 // SAT for two polytopes (boxes, hulls, triangles; a triangle is one-sided and only ever b).
 bool PolytopeSat(const Placed& a, const Placed& b, double margin, Scratch* s,
                  std::vector<ContactPoint>* out) {
   PolytopeWorld(a, &s->poly_a, &s->nrm_a, &s->edg_a);
   PolytopeWorld(b, &s->poly_b, &s->nrm_b, &s->edg_b);
+  const size_t axes = s->nrm_a.size() + s->nrm_b.size() + s->edg_a.size() * s->edg_b.size();
+  if (axes * (s->poly_a.size() + s->poly_b.size()) > kMaxSatWork) {
+    const size_t before = out->size();
+    ViaFcl(a, b, margin, s, out);
+    return out->size() > before;
+  }
   const bool tri = b.kind == GeomKind::kTriangle;
   Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
   for (const Vec3& x : s->poly_a) ca += x;
