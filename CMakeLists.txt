@@ -48,12 +48,13 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 configure_file(lib/core/version.h.in ${CMAKE_BINARY_DIR}/generated/guidesim/version.h @ONLY)
 
 # lib/ modules, one-way dependencies from top to bottom:
-#   core -> math -> io -> scene -> collision -> sim -> render -> app
+#   core -> math -> io -> scene -> collision -> control -> sim -> render -> app
 add_subdirectory(lib/core)
 add_subdirectory(lib/math)
 add_subdirectory(lib/io)
 add_subdirectory(lib/scene)
 add_subdirectory(lib/collision)
+add_subdirectory(lib/control)
 add_subdirectory(lib/sim)
 add_subdirectory(lib/render)
 add_subdirectory(app)

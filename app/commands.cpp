@@ -1,5 +1,6 @@
 #include "app/commands.h"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -85,6 +86,90 @@ bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
   }
   return true;
 }
+
+// "paths,targets" -> overlays; "none" or "" -> no overlays.
+bool ParseOverlays(const std::string& text, std::vector<Overlay>* out, std::string* error) {
+  out->clear();
+  if (text.empty() || text == "none") return true;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string name = text.substr(start, comma - start);
+    Overlay o;
+    if (name == "paths") o = Overlay::kPaths;
+    else if (name == "targets") o = Overlay::kTargets;
+    else if (name == "trails") o = Overlay::kTrails;
+    else if (name == "forces") o = Overlay::kForces;
+    else if (name == "contacts") o = Overlay::kContacts;
+    else {
+      *error = "--overlay: unknown overlay '" + name +
+               "' (expected paths, targets, trails, forces, contacts or none)";
+      return false;
+    }
+    if (std::find(out->begin(), out->end(), o) == out->end()) out->push_back(o);
+    start = comma + 1;
+  }
+  return true;
+}
+
+// Collects the overlays of the current frame: paths (sampled once), targets, trails (one
+// point per frame), forces (arrows of 1 m at max_force) and touching contacts.
+class OverlayBuilder {
+ public:
+  explicit OverlayBuilder(const World& world) : world_(world) {
+    const Model& m = world.model();
+    for (size_t i = 0; i < m.bodies.size(); ++i) {
+      const CardinalSpline* path = world.path(i);
+      if (!path) continue;
+      guided_.push_back(i);
+      std::vector<Vec3> line;
+      const double end = path->MaxParam();
+      const int samples = static_cast<int>(std::ceil(end * 32));
+      for (int k = 0; k <= samples; ++k) line.push_back(path->Eval(end * k / samples));
+      data_.paths.push_back(std::move(line));
+    }
+    data_.trails.resize(guided_.size());
+    history_.resize(guided_.size());
+    Step();
+  }
+
+  // After every timestep (so trails start at t = 0 whatever frames are written).
+  void Step() {
+    for (size_t k = 0; k < guided_.size(); ++k) {
+      if (world_.state().bodies[guided_[k]].active) {
+        history_[k].push_back(world_.OriginPosition(guided_[k]));
+      }
+    }
+  }
+
+  const OverlayData& Frame(const std::vector<BodyPose>& poses) {
+    const State& s = world_.state();
+    data_.targets.clear();
+    data_.forces.clear();
+    data_.contacts.clear();
+    for (size_t k = 0; k < guided_.size(); ++k) {
+      const size_t i = guided_[k];
+      if (!s.bodies[i].active) continue;
+      const GuidanceState& g = s.guidance[i];
+      data_.targets.push_back(g.target);
+      data_.trails[k] = history_[k];
+      data_.trails[k].push_back(poses[i].position);
+      const double max_force = world_.model().bodies[i].translation->max_force;
+      data_.forces.push_back({poses[i].position, g.force / max_force});
+    }
+    for (const Contact& c : world_.contacts()) {
+      if (c.separation > 0.005) continue;  // speculative contacts still apart
+      data_.contacts.push_back({0.5 * (c.point_a + c.point_b), 0.25 * c.normal});
+    }
+    return data_;
+  }
+
+ private:
+  const World& world_;
+  std::vector<size_t> guided_;
+  std::vector<std::vector<Vec3>> history_;  // per guided body, one point per timestep
+  OverlayData data_;
+};
 
 }  // namespace
 
@@ -202,6 +287,13 @@ int RunRender(const RenderArgs& args) {
   if (args.width) options.width = *args.width;
   if (args.height) options.height = *args.height;
   if (args.samples) options.samples = *args.samples;
+  if (args.overlay) {
+    std::string error;
+    if (!ParseOverlays(*args.overlay, &options.overlays, &error)) {
+      std::cerr << "guidesim render: error: " << error << "\n";
+      return kExitUsage;
+    }
+  }
 
   // The output folder must exist and be writable before any work is done.
   const fs::path dir = args.output.empty() ? fs::path("out") / m.name : fs::path(args.output);
@@ -228,16 +320,21 @@ int RunRender(const RenderArgs& args) {
     return kExitFailure;
   }
   World world(m);
+  OverlayBuilder overlay(world);
   Image image;
   int written = 0;
   const auto t0 = Clock::now();
   const bool ok = RunFrames(world, first, last, [&](int i, const std::vector<BodyPose>& poses) {
+    if (!options.overlays.empty()) renderer->SetOverlay(overlay.Frame(poses));
     if (!renderer->Render(poses, &image, &error)) return false;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
     error = WritePng((dir / name).string(), image);
     if (!error.empty()) return false;
     ++written;
+    return true;
+  }, [&](const World&) {
+    if (!options.overlays.empty()) overlay.Step();
     return true;
   });
   if (!ok) {

@@ -24,6 +24,7 @@ struct RenderArgs {
   std::string output;
   std::string frames;            // "A:B"
   std::optional<int> width, height, samples;
+  std::optional<std::string> overlay;  // "paths,targets,..." or "none"; default: the scene's
 };
 
 int RunCheck(const CheckArgs& args);

@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(16, 8192));
   render_cmd->add_option("--samples", render.samples, "Multisampling: 1, 2 or 4")
       ->check(CLI::IsMember({1, 2, 4}));
+  render_cmd->add_option("--overlay", render.overlay,
+                         "Debug overlays, comma-separated: paths, targets, trails, forces, "
+                         "contacts; or none (default: the scene's render.overlay)");
 
   try {
     app.parse(argc, argv);

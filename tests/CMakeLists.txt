@@ -10,6 +10,8 @@ function(guidesim_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(math)
+add_subdirectory(control)
 add_subdirectory(scene)
 add_subdirectory(collision)
 add_subdirectory(sim)

@@ -4,8 +4,10 @@
 // orthographic from the first directional light with shadows, fitted to those bodies'
 // bounding spheres; (2) main pass into a multisampled FBO: every visible body (finite ones
 // first, planes last), Blinn-Phong in linear space (shaders.h), then the background
-// gradient triangle on the far plane behind them; (3) blit-resolve into a single-sample
-// FBO, glReadPixels, flip rows to top-down.
+// gradient triangle on the far plane behind them; (3) the debug overlays, if any (overlay.h):
+// unlit, expanded in screen space; paths and trails depth tested against the bodies
+// (slightly pulled towards the camera), then contacts, forces and targets on top of
+// everything; (4) blit-resolve into a single-sample FBO, glReadPixels, flip rows to top-down.
 //
 // Meshes are built once in Create, all bodies in one vertex/index buffer, one draw range per
 // body; a frame uploads only per-body uniforms. Nothing depends on time or thread timing, so
@@ -23,8 +25,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 
+#include "render/overlay.h"
 #include "render/shaders.h"
 #include "render/tessellate.h"
 
@@ -36,6 +41,7 @@ RenderOptions RenderOptions::FromModel(const Model& model) {
   options.height = model.render.height;
   options.samples = model.render.samples;
   options.shadows = model.render.shadows;
+  options.overlays = model.render.overlay;
   return options;
 }
 
@@ -210,6 +216,10 @@ struct LitUniforms {
       viewport_height, fog_range;
 };
 
+struct OverlayUniforms {
+  GLint clip_from_world, camera_position, depth_pull, viewport, pixels_per_metre;
+};
+
 class OsMesaRenderer final : public Renderer {
  public:
   OsMesaRenderer(const Model& model, const RenderOptions& options)
@@ -220,6 +230,7 @@ class OsMesaRenderer final : public Renderer {
 
   bool Init(std::string* error);
   bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) override;
+  void SetOverlay(const OverlayData& overlay) override;
 
  private:
   bool MakeCurrent(std::string* error);
@@ -231,6 +242,11 @@ class OsMesaRenderer final : public Renderer {
   // false when nothing casts a shadow this frame.
   bool ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow_from_world,
                   double* texel_size);
+  // Uploads the pending overlay geometry (once per SetOverlay).
+  void UploadOverlay();
+  // Draws the overlays into the bound framebuffer over the finished scene.
+  void DrawOverlay(const Mat4& clip_from_world, const Vec3& camera_position,
+                   double pixels_per_metre);
 
   const Model& model_;
   RenderOptions options_;
@@ -253,16 +269,26 @@ class OsMesaRenderer final : public Renderer {
   GLuint resolve_fbo_ = 0, resolve_color_ = 0, resolve_depth_ = 0;
   GLuint shadow_fbo_ = 0, shadow_texture_ = 0;
   std::vector<std::uint8_t> readback_;
+
+  GLuint overlay_line_program_ = 0, overlay_sprite_program_ = 0;
+  OverlayUniforms overlay_line_{}, overlay_sprite_{};
+  GLuint overlay_line_vao_ = 0, overlay_line_vbo_ = 0;
+  GLuint overlay_sprite_vao_ = 0, overlay_sprite_vbo_ = 0;
+  render::OverlayGeometry overlay_;          // built by SetOverlay, uploaded by Render
+  bool overlay_dirty_ = false;
+  GLsizei overlay_line_count_ = 0, overlay_sprite_count_ = 0;  // uploaded vertices
 };
 
 OsMesaRenderer::~OsMesaRenderer() {
   if (context_ == nullptr) return;
   std::string ignored;
   if (MakeCurrent(&ignored)) {
-    const GLuint buffers[] = {vbo_, ibo_};
-    glDeleteBuffers(2, buffers);
-    const GLuint arrays[] = {vao_, empty_vao_};
-    glDeleteVertexArrays(2, arrays);
+    const GLuint buffers[] = {vbo_, ibo_, overlay_line_vbo_, overlay_sprite_vbo_};
+    glDeleteBuffers(4, buffers);
+    const GLuint arrays[] = {vao_, empty_vao_, overlay_line_vao_, overlay_sprite_vao_};
+    glDeleteVertexArrays(4, arrays);
+    glDeleteProgram(overlay_line_program_);
+    glDeleteProgram(overlay_sprite_program_);
     glDeleteProgram(lit_program_);
     glDeleteProgram(depth_program_);
     glDeleteProgram(background_program_);
@@ -425,6 +451,22 @@ bool OsMesaRenderer::BuildPrograms(std::string* error) {
   background_program_ = LinkProgram(render::kBackgroundVertexShader,
                                     render::kBackgroundFragmentShader, "background", error);
   if (background_program_ == 0) return false;
+  const std::string line_vs = render::OverlayVertexShader(render::kOverlayLineVertexMain);
+  overlay_line_program_ = LinkProgram(line_vs.c_str(), render::kOverlayFragmentShader,
+                                      "overlay line", error);
+  if (overlay_line_program_ == 0) return false;
+  const std::string sprite_vs = render::OverlayVertexShader(render::kOverlaySpriteVertexMain);
+  overlay_sprite_program_ = LinkProgram(sprite_vs.c_str(), render::kOverlayFragmentShader,
+                                        "overlay sprite", error);
+  if (overlay_sprite_program_ == 0) return false;
+  for (auto [program, uniforms] : {std::pair{overlay_line_program_, &overlay_line_},
+                                   std::pair{overlay_sprite_program_, &overlay_sprite_}}) {
+    *uniforms = OverlayUniforms{glGetUniformLocation(program, "uClipFromWorld"),
+                                glGetUniformLocation(program, "uCameraPosition"),
+                                glGetUniformLocation(program, "uDepthPull"),
+                                glGetUniformLocation(program, "uViewport"),
+                                glGetUniformLocation(program, "uPixelsPerMetre")};
+  }
 
   const GLuint p = lit_program_;
   auto u = [p](const char* name) { return glGetUniformLocation(p, name); };
@@ -727,7 +769,14 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   glDepthFunc(GL_LESS);
   glBindVertexArray(0);
 
-  // (3) Resolve and read back (GL rows run bottom-up).
+  // (3) Overlays.
+  if (overlay_dirty_) UploadOverlay();
+  if (overlay_line_count_ > 0 || overlay_sprite_count_ > 0) {
+    const double pixels_per_metre = 0.5 * h / std::tan(0.5 * camera.fov);
+    DrawOverlay(clip_from_world, camera.position, pixels_per_metre);
+  }
+
+  // (4) Resolve and read back (GL rows run bottom-up).
   if (msaa_fbo_ != 0) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
@@ -749,6 +798,99 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
     }
   }
   return true;
+}
+
+void OsMesaRenderer::SetOverlay(const OverlayData& overlay) {
+  overlay_ = render::BuildOverlayGeometry(overlay, options_.overlays, options_.height);
+  overlay_dirty_ = true;
+}
+
+void OsMesaRenderer::UploadOverlay() {
+  overlay_dirty_ = false;
+  overlay_line_count_ = static_cast<GLsizei>(overlay_.lines.size());
+  overlay_sprite_count_ = static_cast<GLsizei>(overlay_.sprites.size());
+  if (overlay_line_count_ > 0) {
+    using V = render::OverlayLineVertex;
+    if (overlay_line_vao_ == 0) {
+      glGenVertexArrays(1, &overlay_line_vao_);
+      glGenBuffers(1, &overlay_line_vbo_);
+      glBindVertexArray(overlay_line_vao_);
+      glBindBuffer(GL_ARRAY_BUFFER, overlay_line_vbo_);
+      constexpr GLsizei kStride = sizeof(V);
+      const size_t offsets[] = {offsetof(V, prev), offsetof(V, a),     offsetof(V, b),
+                                offsetof(V, next), offsetof(V, shape), offsetof(V, color)};
+      for (GLuint i = 0; i < 6; ++i) {
+        glEnableVertexAttribArray(i);
+        // GL takes the attribute's byte offset into the bound buffer as a pointer.
+        glVertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, kStride,
+                              reinterpret_cast<const void*>(offsets[i]));
+      }
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, overlay_line_vbo_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(overlay_.lines.size() * sizeof(V)),
+                 overlay_.lines.data(), GL_DYNAMIC_DRAW);
+  }
+  if (overlay_sprite_count_ > 0) {
+    using V = render::OverlaySpriteVertex;
+    if (overlay_sprite_vao_ == 0) {
+      glGenVertexArrays(1, &overlay_sprite_vao_);
+      glGenBuffers(1, &overlay_sprite_vbo_);
+      glBindVertexArray(overlay_sprite_vao_);
+      glBindBuffer(GL_ARRAY_BUFFER, overlay_sprite_vbo_);
+      constexpr GLsizei kStride = sizeof(V);
+      const size_t offsets[] = {offsetof(V, anchor), offsetof(V, other), offsetof(V, offset),
+                                offsetof(V, size), offsetof(V, color)};
+      const GLint sizes[] = {3, 3, 4, 4, 3};
+      for (GLuint i = 0; i < 5; ++i) {
+        glEnableVertexAttribArray(i);
+        glVertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, kStride,
+                              reinterpret_cast<const void*>(offsets[i]));
+      }
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, overlay_sprite_vbo_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(overlay_.sprites.size() * sizeof(V)),
+                 overlay_.sprites.data(), GL_DYNAMIC_DRAW);
+  }
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  // The CPU copy is no longer needed.
+  overlay_ = render::OverlayGeometry{};
+}
+
+void OsMesaRenderer::DrawOverlay(const Mat4& clip_from_world, const Vec3& camera_position,
+                                 double pixels_per_metre) {
+  const float viewport[2] = {static_cast<float>(options_.width),
+                             static_cast<float>(options_.height)};
+  auto set_common = [&](const OverlayUniforms& u, float depth_pull) {
+    SetMatrix(u.clip_from_world, clip_from_world);
+    SetVec3(u.camera_position, camera_position);
+    glUniform1f(u.depth_pull, depth_pull);
+    glUniform2fv(u.viewport, 1, viewport);
+    glUniform1f(u.pixels_per_metre, static_cast<float>(pixels_per_metre));
+  };
+  glDisable(GL_CULL_FACE);
+  glDepthMask(GL_FALSE);  // overlays never hide one another by depth, only by drawing order
+  if (overlay_line_count_ > 0) {
+    // Paths and trails: hidden by the bodies in front of them.
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glUseProgram(overlay_line_program_);
+    set_common(overlay_line_, render::kOverlayDepthPull);
+    glBindVertexArray(overlay_line_vao_);
+    glDrawArrays(GL_TRIANGLES, 0, overlay_line_count_);
+  }
+  if (overlay_sprite_count_ > 0) {
+    // Contacts, forces and targets: on top, always visible.
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(overlay_sprite_program_);
+    set_common(overlay_sprite_, 0.0f);
+    glBindVertexArray(overlay_sprite_vao_);
+    glDrawArrays(GL_TRIANGLES, 0, overlay_sprite_count_);
+  }
+  glBindVertexArray(0);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
 }
 
 }  // namespace

@@ -19,12 +19,27 @@ struct RenderOptions {
   int height = 720;
   int samples = 4;               // 1, 2 or 4
   bool shadows = true;
+  std::vector<Overlay> overlays;  // which parts of OverlayData to draw
   static RenderOptions FromModel(const Model& model);
 };
 
 // Not thread-safe: one Renderer must not be used by two threads at once. Render() makes the
 // renderer's own OSMesa context current on the calling thread, so a Renderer may move between
 // threads, and several Renderers (one per thread) may render in parallel.
+// Debug drawing over a frame (render.overlay, --overlay), in world coordinates, in colours
+// that stand out; the paper's Figure 1. Which parts are drawn is RenderOptions::overlays.
+struct OverlayData {
+  struct Arrow {
+    Vec3 origin{0, 0, 0};
+    Vec3 vector{0, 0, 0};        // already scaled to metres
+  };
+  std::vector<std::vector<Vec3>> paths;   // each actuator's translation path, as a polyline
+  std::vector<Vec3> targets;              // the current translation targets
+  std::vector<std::vector<Vec3>> trails;  // past positions of each guided body, oldest first
+  std::vector<Arrow> forces;              // actuator forces, scaled by max_force
+  std::vector<Arrow> contacts;            // contact points and normals
+};
+
 class Renderer {
  public:
   // Creates the offscreen context, compiles the shaders and builds a mesh for every body.
@@ -36,6 +51,9 @@ class Renderer {
   // Draws the scene with the bodies at `poses` (one per Model::bodies entry) into *out
   // (options.width x options.height, 8-bit sRGB, rows top to bottom).
   virtual bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) = 0;
+
+  // Sets what the overlays of the following frames show (kept until set again).
+  virtual void SetOverlay(const OverlayData& overlay) = 0;
 };
 
 }  // namespace guidesim

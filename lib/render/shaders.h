@@ -6,6 +6,8 @@
 // 0.8 (so highlights do not clip hard) and the exact sRGB transfer function, writing 8-bit
 // sRGB into a plain RGBA8 target. The background shader writes its sRGB gradient directly.
 
+#include <string>
+
 namespace guidesim::render {
 
 // Depth-only pass into the shadow map (orthographic, from the shadow light).
@@ -196,5 +198,138 @@ void main() {
   fragColor = vec4(LinearToSrgb(color), 1.0);
 }
 )glsl";
+
+// --- Debug overlays (overlay.h) ------------------------------------------------------------
+// Unlit, colours in sRGB written as they are. Both vertex shaders expand their geometry in
+// screen space (pixels) so widths do not depend on the distance; every vertex carries the
+// world points it needs, so nothing but the camera comes from uniforms.
+// The start of both overlay vertex shaders (OverlayVertexShader() puts them together).
+inline constexpr const char* kOverlayCommon = R"glsl(
+#version 330 core
+uniform mat4 uClipFromWorld;
+uniform vec3 uCameraPosition;
+uniform float uDepthPull;      // pull points this fraction of the way to the camera
+uniform vec2 uViewport;        // pixels
+vec4 ToClip(vec3 p) { return uClipFromWorld * vec4(mix(p, uCameraPosition, uDepthPull), 1.0); }
+float Front(vec4 c) { return c.z + c.w; }   // >= 0 in front of the near plane
+vec2 ToScreen(vec4 c) { return (c.xy / c.w * 0.5 + 0.5) * uViewport; }
+vec2 Perp(vec2 d) { return vec2(-d.y, d.x); }
+vec2 Dir(vec2 from, vec2 to, vec2 fallback) {
+  vec2 d = to - from;
+  float l = length(d);
+  return l > 1e-4 ? d / l : fallback;
+}
+// Clips segment (a, b) to the near plane; false when it lies wholly behind it.
+bool ClipSegment(inout vec4 a, inout vec4 b, out bool moved_a, out bool moved_b) {
+  float fa = Front(a), fb = Front(b);
+  moved_a = fa < 0.0;
+  moved_b = fb < 0.0;
+  if (moved_a && moved_b) return false;
+  vec4 a0 = a;
+  if (moved_a) a = mix(a, b, min(fa / (fa - fb) + 1e-4, 1.0));
+  if (moved_b) b = mix(b, a0, min(fb / (fb - fa) + 1e-4, 1.0));
+  return true;
+}
+// Moves clip position c by `pixels` on the screen, keeping its depth.
+vec4 Shift(vec4 c, vec2 pixels) { return c + vec4(pixels * 2.0 / uViewport * c.w, 0.0, 0.0); }
+)glsl";
+
+// Polyline segments as quads with miter joins (overlay.h, OverlayLineVertex). A joint's two
+// quads compute its miter from the same three points by the same code, so they meet exactly.
+inline constexpr const char* kOverlayLineVertexMain = R"glsl(
+layout(location = 0) in vec3 aPrev;
+layout(location = 1) in vec3 aA;
+layout(location = 2) in vec3 aB;
+layout(location = 3) in vec3 aNext;
+layout(location = 4) in vec3 aShape;   // 0 at A / 1 at B, side, half width (px)
+layout(location = 5) in vec3 aColor;
+flat out vec3 vColor;
+void main() {
+  vColor = aColor;
+  vec4 ca = ToClip(aA), cb = ToClip(aB);
+  bool moved_a, moved_b;
+  if (!ClipSegment(ca, cb, moved_a, moved_b)) {
+    gl_Position = vec4(0.0, 0.0, 2.0, 1.0);   // outside the clip volume: culled
+    return;
+  }
+  bool at_b = aShape.x > 0.5;
+  // The joint this vertex sits at, and its neighbours before and after it.
+  vec4 c_in, c_joint, c_out;
+  bool has_in, has_out, cap_in, cap_out;
+  if (at_b) {
+    c_in = ca;
+    c_joint = cb;
+    c_out = ToClip(aNext);
+    has_in = true;
+    cap_out = !moved_b && all(equal(aNext, aB));
+    has_out = !moved_b && !cap_out && Front(c_out) > 0.0;
+    cap_in = false;
+  } else {
+    c_in = ToClip(aPrev);
+    c_joint = ca;
+    c_out = cb;
+    has_out = true;
+    cap_in = !moved_a && all(equal(aPrev, aA));
+    has_in = !moved_a && !cap_in && Front(c_in) > 0.0;
+    cap_out = false;
+  }
+  vec2 s = ToScreen(c_joint);
+  vec2 d_seg = Dir(ToScreen(ca), ToScreen(cb), vec2(1.0, 0.0));
+  vec2 d_in = has_in ? Dir(ToScreen(c_in), s, d_seg) : d_seg;
+  vec2 d_out = has_out ? Dir(s, ToScreen(c_out), d_seg) : d_seg;
+  float hw = aShape.z;
+  vec2 t = d_in + d_out;
+  vec2 m = Perp(d_out);
+  float len = hw;
+  if (length(t) > 1e-3) {
+    m = Perp(normalize(t));
+    len = hw / max(dot(m, Perp(d_out)), 0.4);   // miter, limited at sharp corners
+  }
+  vec2 offset = aShape.y * len * m;
+  if (cap_in) offset -= hw * d_seg;    // square caps at the ends of the polyline
+  if (cap_out) offset += hw * d_seg;
+  gl_Position = Shift(c_joint, offset);
+}
+)glsl";
+
+// Discs, arrowheads and arrow shafts anchored at a world point (overlay.h,
+// OverlaySpriteVertex).
+inline constexpr const char* kOverlaySpriteVertexMain = R"glsl(
+layout(location = 0) in vec3 aAnchor;
+layout(location = 1) in vec3 aOther;
+layout(location = 2) in vec4 aOffset;
+layout(location = 3) in vec4 aSize;
+layout(location = 4) in vec3 aColor;
+uniform float uPixelsPerMetre;   // at clip w = 1 (unit: px/m)
+flat out vec3 vColor;
+void main() {
+  vColor = aColor;
+  vec4 ca = ToClip(aAnchor), co = ToClip(aOther);
+  bool moved_a, moved_o;
+  if (!ClipSegment(ca, co, moved_a, moved_o)) {
+    gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
+    return;
+  }
+  vec2 sa = ToScreen(ca), so = ToScreen(co);
+  float screen_length = length(sa - so);
+  vec2 along = Dir(so, sa, vec2(1.0, 0.0));
+  float r = max(aSize.x * uPixelsPerMetre / ca.w, aSize.y);
+  if (aSize.z > 0.0) r = min(r, aSize.z * screen_length);
+  vec2 o = aOffset.xy * r + aOffset.zw;
+  o.x -= aSize.w * screen_length;
+  gl_Position = Shift(ca, along * o.x + Perp(along) * o.y);
+}
+)glsl";
+
+inline constexpr const char* kOverlayFragmentShader = R"glsl(
+#version 330 core
+flat in vec3 vColor;
+out vec4 fragColor;
+void main() { fragColor = vec4(vColor, 1.0); }
+)glsl";
+
+inline std::string OverlayVertexShader(const char* main_part) {
+  return std::string(kOverlayCommon) + main_part;
+}
 
 }  // namespace guidesim::render

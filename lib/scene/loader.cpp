@@ -1067,18 +1067,10 @@ void CheckSupported(const Model& model, Diagnostics& diagnostics) {
   };
   for (const Body& b : model.bodies) {
     const std::string who = "body '" + b.name + "': ";
-    if (b.actuators_loc) {
-      add(*b.actuators_loc, who + "actuators are not supported yet (guidance lands in a later "
-                                  "release)");
-    }
     if (b.deformable_loc) {
       add(*b.deformable_loc, who + "deformable bodies are not supported yet (reserved for a "
                                    "later version of the format)");
     }
-  }
-  if (!model.render.overlay.empty() && model.render.overlay_loc) {
-    add(*model.render.overlay_loc,
-        "render.overlay: overlays are not supported yet (they land with the guidance)");
   }
   for (size_t i = 0; i < model.joints.size(); ++i) {
     add(model.joints[i].loc, "joints[" + std::to_string(i) +

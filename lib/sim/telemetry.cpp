@@ -31,8 +31,27 @@ void AppendTelemetryRows(const World& world, std::string* out) {
       *out += ',';
       AppendNumber(v, out);
     }
-    // Guidance columns (target_u .. m_sat): empty for bodies without actuators.
-    out->append(18, ',');
+    // Guidance columns: empty for bodies without that actuator.
+    const GuidanceState& g = state.guidance[i];
+    auto numbers = [&](std::initializer_list<double> values) {
+      for (double v : values) {
+        *out += ',';
+        AppendNumber(v, out);
+      }
+    };
+    if (g.has_translation) {
+      numbers({g.target_u, g.target.x(), g.target.y(), g.target.z(), g.path_dist, g.force.x(),
+               g.force.y(), g.force.z(), g.force_saturated ? 1.0 : 0.0, g.external_force.x(),
+               g.external_force.y(), g.external_force.z()});
+    } else {
+      out->append(12, ',');  // target_u .. ext_fz
+    }
+    if (g.has_rotation) {
+      numbers({g.target_ru, g.rot_err, g.torque.x(), g.torque.y(), g.torque.z(),
+               g.torque_saturated ? 1.0 : 0.0});
+    } else {
+      out->append(6, ',');  // target_ru .. m_sat
+    }
     *out += '\n';
   }
 }

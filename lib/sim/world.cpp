@@ -1,10 +1,16 @@
 #include "sim/world.h"
 
 #include <Eigen/Eigenvalues>
+
+#include "control/actuator.h"
+#include "control/target.h"
 #include <cmath>
 
 namespace guidesim {
 namespace {
+
+// Time constant of the sensor's smoothing of external actions (unit: s); see World::Sense.
+constexpr double kSensorTime = 0.1;
 
 // Radius of a sphere about `centre` that holds the shape (unit: m).
 double BoundingRadius(const Shape& shape, const Vec3& centre) {
@@ -82,6 +88,22 @@ World::World(const Model& model) : model_(model), collision_(model) {
   query_.margins.resize(n);
   query_.active.resize(n);
   solver_bodies_.resize(n);
+  paths_.resize(n);
+  rotation_paths_.resize(n);
+  state_.guidance.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Body& body = model.bodies[i];
+    GuidanceState& g = state_.guidance[i];
+    if (body.translation) {
+      paths_[i].emplace(body.translation->keys, body.translation->tension, body.translation->loop);
+      g.has_translation = true;
+    }
+    if (body.rotation_actuator) {
+      rotation_paths_[i].emplace(body.rotation_actuator->keys, body.rotation_actuator->loop);
+      g.has_rotation = true;
+    }
+  }
+  Guide();  // the actuator forces of the first timestep
 }
 
 Vec3 World::OriginPosition(size_t i, const BodyState& s) const {
@@ -106,6 +128,7 @@ double World::KineticEnergy(size_t i) const {
 // found once per timestep; the physics then runs `substeps` substeps of h = dt / substeps.
 void World::Step(const SubstepObserver& observer) {
   DetectContacts();
+  // The actuator forces and torques of this timestep were set by Guide() at its start.
   for (int k = 0; k < model_.substeps; ++k) {
     if (observer) {
       const State before = state_;
@@ -116,6 +139,108 @@ void World::Step(const SubstepObserver& observer) {
     }
   }
   ++state_.step;
+  Guide();  // sense, target and actuate for the next timestep
+}
+
+// The guidance of the paper's Figure 2, for every active guided body, at the start of a
+// timestep: sense (eqs 8, 9), target (section 3), actuate (eqs 3, 6, 7).
+void World::Guide() {
+  for (size_t i = 0; i < state_.guidance.size(); ++i) {
+    GuidanceState& g = state_.guidance[i];
+    if (!(g.has_translation || g.has_rotation) || !state_.bodies[i].active) continue;
+    Sense(i);
+    Target(i);
+    Actuate(i);
+  }
+}
+
+Vec3 World::GuidedPosition(size_t i) const { return OriginPosition(i); }
+
+// Velocity of the body frame origin: v + w x (origin - centre).
+Vec3 World::GuidedVelocity(size_t i) const {
+  const BodyState& b = state_.bodies[i];
+  return b.v + b.w.cross(OriginPosition(i) - b.x);
+}
+
+Mat3 World::WorldInertia(size_t i) const {
+  const Mat3 R = state_.bodies[i].q.toRotationMatrix();
+  return R * info_[i].inertia_body * R.transpose();
+}
+
+// Sensor (section 4.2): the gap between the pose the body predicted for itself and the pose
+// it has is the external action of the last timestep (eqs 8, 9). The estimate is smoothed by
+// an exponential average of time constant kSensorTime: a lasting action (gravity, a steady
+// push, a resting contact) is learned within a few tenths of a second and cancelled, while a
+// sudden one (a collision, one or two timesteps long) barely enters it, so it still deflects
+// the body, as the paper intends. Without the smoothing, the step after a collision would
+// push back with the whole collision force and cancel the deflection.
+void World::Sense(size_t i) {
+  GuidanceState& g = state_.guidance[i];
+  if (!g.predicted) return;
+  const double dt = model_.timestep;
+  const int n = model_.substeps;
+  const double beta = dt / (kSensorTime + dt);
+  if (g.has_translation) {
+    const Vec3 raw = EstimateExternalForce(info_[i].mass, GuidedPosition(i), g.predicted_x, dt, n);
+    g.external_force += beta * (raw - g.external_force);
+  }
+  if (g.has_rotation) {
+    const Vec3 raw =
+        EstimateExternalTorque(WorldInertia(i), state_.bodies[i].q, g.predicted_q, dt, n);
+    g.external_torque += beta * (raw - g.external_torque);
+  }
+}
+
+// Targets (section 3): each moves forward along its path to stay at the basic distance
+// (angle) from the body, and waits while the body is farther.
+void World::Target(size_t i) {
+  GuidanceState& g = state_.guidance[i];
+  const Body& body = model_.bodies[i];
+  if (g.has_translation) {
+    const CardinalSpline& path = *paths_[i];
+    const Vec3 x = GuidedPosition(i);
+    g.target_u = AdvanceTranslationTarget(path, g.target_u, x, body.translation->basic_distance).u;
+    g.target = path.Eval(g.target_u);
+    path.Nearest(x, &g.path_dist);
+  }
+  if (g.has_rotation) {
+    const RotationActuator& ra = *body.rotation_actuator;
+    const Quat frame = ra.relative_to_index >= 0
+                           ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
+                           : Quat::Identity();
+    const Quat& q = state_.bodies[i].q;
+    g.target_ru = AdvanceRotationTarget(*rotation_paths_[i], g.target_ru, frame, q, ra.basic_angle).u;
+    g.target_q = (frame * rotation_paths_[i]->Eval(g.target_ru)).normalized();
+    g.rot_err = QuatAngleBetween(q, g.target_q);
+  }
+}
+
+// Actuators (section 4): the law's force and torque (eqs 3, 6, 7, matched to the integrator),
+// plus the opposite of the sensed external action when `compensate`, clamped to the
+// actuator's power (|F| <= max_force, |M| <= max_torque); then the pose they alone would give.
+void World::Actuate(size_t i) {
+  GuidanceState& g = state_.guidance[i];
+  const Body& body = model_.bodies[i];
+  const double dt = model_.timestep;
+  const int n = model_.substeps;
+  if (g.has_translation) {
+    const TranslationActuator& ta = *body.translation;
+    const Vec3 x = GuidedPosition(i), v = GuidedVelocity(i);
+    Vec3 f = TranslationLaw(info_[i].mass, x, v, g.target, ta.alpha, dt, n);
+    if (ta.compensate) f -= g.external_force;
+    g.force = ClampNorm(f, ta.max_force, &g.force_saturated);
+    g.predicted_x = PredictPosition(info_[i].mass, x, v, g.force, dt, n);
+  }
+  if (g.has_rotation) {
+    const RotationActuator& ra = *body.rotation_actuator;
+    const BodyState& b = state_.bodies[i];
+    const Mat3 J = WorldInertia(i);
+    Vec3 m = RotationLaw(J, b.q, b.w, g.target_q, ra.alpha, dt, n);
+    if (ra.compensate) m -= g.external_torque;
+    g.torque = ClampNorm(m, ra.max_torque, &g.torque_saturated);
+    g.predicted_q = PredictOrientation(J, b.q, b.w, g.torque, dt, n);
+  }
+  g.predicted = true;
 }
 
 // Collision detection, once per timestep. Each body's margin covers how far its surface can
@@ -198,8 +323,14 @@ void World::StoreSolverBodies() {
 // A body without contacts moves exactly as the free integrator says.
 void World::Substep() {
   LoadSolverBodies();
+  // Kick: gravity, and the actuator force and torque held over the timestep.
   for (size_t i = 0; i < solver_bodies_.size(); ++i) {
-    if (solver_bodies_[i].inv_mass > 0) solver_bodies_[i].v += h_ * model_.gravity;
+    SolverBody& b = solver_bodies_[i];
+    if (b.inv_mass == 0) continue;
+    b.v += h_ * model_.gravity;
+    const GuidanceState& g = state_.guidance[i];
+    if (g.has_translation) b.v += h_ * b.inv_mass * g.force;
+    if (g.has_rotation) b.w += h_ * (b.inv_inertia * g.torque);
   }
   const bool contacts = !solver_.contacts().empty();
   if (contacts) {

@@ -3,9 +3,11 @@
 // time by World::Step (the paper's animation step, Figure 2).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "collision/collision.h"
+#include "math/spline.h"
 #include "math/types.h"
 #include "scene/model.h"
 #include "sim/contact_solver.h"
@@ -35,11 +37,35 @@ struct BodyState {
   bool active = true;            // false before the body's spawn_time
 };
 
+// The guidance of one body (paper sections 3 and 4): its targets, its sensor's memory and the
+// actuator force and torque it applies during the timestep that follows.
+struct GuidanceState {
+  bool has_translation = false, has_rotation = false;
+  // Translation actuator.
+  double target_u = 0;           // target parameter on the path (key units; never decreases)
+  Vec3 target{0, 0, 0};          // the target point (unit: m)
+  double path_dist = 0;          // distance from the body to the nearest point of the path (m)
+  Vec3 force{0, 0, 0};           // actuator force, after clamping (unit: N)
+  bool force_saturated = false;
+  Vec3 external_force{0, 0, 0};  // the sensor's estimate being compensated (unit: N)
+  Vec3 predicted_x{0, 0, 0};     // where the force alone would put the body (unit: m)
+  // Rotation actuator.
+  double target_ru = 0;          // rotation target parameter (key units)
+  Quat target_q = Quat::Identity();
+  double rot_err = 0;            // angle between the body and the rotation target (unit: rad)
+  Vec3 torque{0, 0, 0};          // actuator torque, after clamping (unit: N m)
+  bool torque_saturated = false;
+  Vec3 external_torque{0, 0, 0}; // (unit: N m)
+  Quat predicted_q = Quat::Identity();
+  bool predicted = false;        // a prediction exists (from the second timestep on)
+};
+
 struct State {
   std::int64_t substep = 0;      // physics substeps done since t = 0
   std::int64_t step = 0;         // control timesteps done since t = 0
   double time = 0;               // substep / (substeps / dt), from the count (unit: s)
   std::vector<BodyState> bodies;
+  std::vector<GuidanceState> guidance;  // one per body
   int contacts_max = 0;          // most contact points pushing in one substep so far
 };
 
@@ -50,6 +76,8 @@ class World {
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
   const RigidInfo& info(size_t body) const { return info_[body]; }
+  // The translation path of body i, or null if it has no translation actuator.
+  const CardinalSpline* path(size_t i) const { return paths_[i] ? &*paths_[i] : nullptr; }
   double SubstepLength() const { return h_; }
 
   // World position of body `i`'s frame origin (the CSV's p*): x - R com_local.
@@ -69,6 +97,13 @@ class World {
   const std::vector<Contact>& contacts() const { return contacts_; }
 
  private:
+  void Guide();
+  void Sense(size_t i);
+  void Target(size_t i);
+  void Actuate(size_t i);
+  Vec3 GuidedPosition(size_t i) const;
+  Vec3 GuidedVelocity(size_t i) const;
+  Mat3 WorldInertia(size_t i) const;
   void DetectContacts();
   void Substep();
   void SpawnBodies();
@@ -88,6 +123,8 @@ class World {
   ContactQuery query_;
   std::vector<Contact> contacts_;
   ContactSolver solver_;
+  std::vector<std::optional<CardinalSpline>> paths_;      // per body, translation actuator
+  std::vector<std::optional<QuatSpline>> rotation_paths_;  // per body, rotation actuator
   std::vector<SolverBody> solver_bodies_;
 };
 

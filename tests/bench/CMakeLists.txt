@@ -12,3 +12,6 @@ add_executable(bench_collision bench_collision.cpp)
 # fcl too: the benchmark compares against FCL's broadphase and box-box.
 target_link_libraries(bench_collision PRIVATE benchmark::benchmark guidesim_collision fcl
   guidesim_warnings)
+
+add_executable(bench_guidance bench_guidance.cpp)
+target_link_libraries(bench_guidance PRIVATE benchmark::benchmark guidesim_control guidesim_warnings)

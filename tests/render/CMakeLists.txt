@@ -4,3 +4,4 @@ guidesim_test(render_mesh_test SOURCES mesh_render_test.cpp LIBS guidesim_render
 # Writes preview PNGs of the test scenes (render_preview OUT_DIR); not registered as a test.
 add_executable(render_preview preview.cpp)
 target_link_libraries(render_preview PRIVATE guidesim_render guidesim_io guidesim_warnings)
+guidesim_test(render_overlay_test SOURCES overlay_test.cpp LIBS guidesim_render guidesim_io)

@@ -482,10 +482,6 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
   };
   const int first_joint = LineOf(text, "  - type: hinge");
   const std::vector<Expected> expected = {
-      {LineOf(text, "overlay: [paths"),
-       "render.overlay: overlays are not supported yet (they land with the guidance)"},
-      {LineOf(text, "actuators:"),
-       "body 'bird': actuators are not supported yet (guidance lands in a later release)"},
       {LineOf(text, "deformable:"),
        "body 'jelly': deformable bodies are not supported yet (reserved for a later version of "
        "the format)"},
@@ -500,8 +496,7 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
     EXPECT_EQ(d.message, expected[i].message);
   }
   // Columns: at the key for body parts. (Mesh shapes and visual meshes are supported.)
-  EXPECT_EQ(r.diagnostics.Items()[1].loc.col, 5);                               // actuators:
-  EXPECT_EQ(r.diagnostics.Items()[3].loc.col, 5);                               // type: hinge
+  EXPECT_EQ(r.diagnostics.Items()[1].loc.col, 5);                               // type: hinge
 }
 
 TEST_F(scene_files, SupportedSceneLoadsWithChecksOn) {

@@ -1,0 +1,2 @@
+add_library(guidesim_control target.cpp actuator.cpp)
+target_link_libraries(guidesim_control PUBLIC guidesim_math PRIVATE guidesim_warnings)
