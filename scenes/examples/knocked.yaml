@@ -5,7 +5,7 @@ guidesim: 1
 name: knocked
 duration: 6.0
 render: {overlay: [paths, targets, trails, forces]}
-camera: {position: [0, 4, 10], look_at: [0, 2, 0]}
+camera: {position: [-1, 8, 8], look_at: [0, 1.2, -1]}
 materials:
   floor: {color: "#e2ddd2", checker: {color: "#bfb8a8", size: 1.0}}
   bird: {color: "#3d5a98", specular: 0.5, shininess: 48}
@@ -30,6 +30,6 @@ bodies:
     shape: {sphere: {radius: 0.18}}
     density: 3000
     spawn_time: 1.5
-    position: [-2.0, 1.5, 5]
-    velocity: [0, 4.5, -10]
+    position: [-1.37, 2.05, 5]
+    velocity: [0, 3, -10]
     material: stone

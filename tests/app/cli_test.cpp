@@ -241,3 +241,80 @@ TEST(Cli, EveryShippedSceneChecks) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// The scene example in the README is a valid scene.
+TEST(Cli, ReadmeSceneExampleChecks) {
+  const std::string readme = Slurp(std::string(GUIDESIM_SOURCE_DIR) + "/README.md");
+  const size_t start = readme.find("```yaml\n");
+  ASSERT_NE(start, std::string::npos);
+  const size_t end = readme.find("```", start + 8);
+  const fs::path dir = Scratch("readme");
+  std::ofstream(dir / "example.yaml") << readme.substr(start + 8, end - start - 8);
+  const CmdResult r = Guidesim("check " + (dir / "example.yaml").string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("actuators: 1"), std::string::npos) << r.out;
+}
+
+TEST(Cli, OverlayFlag) {
+  const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/examples/hover.yaml";
+  const fs::path dir = Scratch("overlay");
+  const CmdResult bad = Guidesim("render " + scene + " -o " + (dir / "x").string() +
+                                 " --overlay paths,arrows");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--overlay: unknown overlay 'arrows'"), std::string::npos) << bad.err;
+  for (const char* o : {"none", "paths,targets,trails,forces"}) {
+    const CmdResult r = Guidesim("render " + scene + " -o " + (dir / o).string() +
+                                 " --frames 30:30 --width 96 --height 64 --samples 1 --overlay " + o);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const std::string none = Slurp(dir / "none" / "frame_00030.png");
+  const std::string all = Slurp(dir / "paths,targets,trails,forces" / "frame_00030.png");
+  ASSERT_FALSE(none.empty());
+  EXPECT_NE(none, all);  // the overlays are drawn
+}
+
+}  // namespace
+}  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// The guidance columns are filled for guided bodies, empty for the others, and target_u never
+// decreases in the file.
+TEST(Cli, TelemetryHasTheGuidanceColumns) {
+  const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/examples/hover.yaml";
+  const fs::path dir = Scratch("guidance_csv");
+  ASSERT_EQ(Guidesim("simulate " + scene + " --csv " + (dir / "t.csv").string()).status, 0);
+  std::istringstream csv(Slurp(dir / "t.csv"));
+  std::string line;
+  std::getline(csv, line);
+  double last_u = -1;
+  int ball_rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    ASSERT_EQ(f.size(), 33u) << line;
+    if (f[1] == "floor") {
+      for (size_t k = 15; k < 33; ++k) EXPECT_EQ(f[k], "") << line;
+      continue;
+    }
+    ++ball_rows;
+    for (size_t k = 15; k < 27; ++k) EXPECT_NE(f[k], "") << "column " << k << ": " << line;
+    for (size_t k = 27; k < 33; ++k) EXPECT_EQ(f[k], "") << line;  // no rotation actuator
+    const double u = std::stod(f[15]);
+    EXPECT_GE(u, last_u);
+    last_u = u;
+    EXPECT_TRUE(f[23] == "0" || f[23] == "1");  // f_sat
+  }
+  EXPECT_EQ(ball_rows, 201);
+  EXPECT_DOUBLE_EQ(last_u, 2.0);  // reached the last key
+}
+
+}  // namespace
+}  // namespace guidesim
