@@ -173,6 +173,142 @@ def check_outward(name, v, f, closed=True):
     assert vol > 0, name
 
 
+# ---- the bird (scenes/bird.yaml) --------------------------------------------------------
+
+
+def orient_outward(v, f):
+    """Reverses every triangle if the closed mesh encloses a negative volume."""
+    vol = 0.0
+    for a, b, c in f:
+        vol += sum(v[a][i] * cross(v[b], v[c])[i] for i in range(3)) / 6
+    return f if vol > 0 else [(a, c, b) for a, b, c in f]
+
+
+def loft(sections, cap_start, cap_end):
+    """A closed tube through rings of points (each ring the same size, in the same turning
+    order), closed at each end by a fan to `cap_start` / `cap_end` (a point)."""
+    k = len(sections[0])
+    v = [cap_start] + [p for ring in sections for p in ring] + [cap_end]
+    last = len(v) - 1
+    f = []
+    for j in range(k):
+        f.append((0, 1 + (j + 1) % k, 1 + j))
+    for i in range(len(sections) - 1):
+        a0, b0 = 1 + i * k, 1 + (i + 1) * k
+        for j in range(k):
+            jn = (j + 1) % k
+            f += [(a0 + j, a0 + jn, b0 + jn), (a0 + j, b0 + jn, b0 + j)]
+    e0 = 1 + (len(sections) - 1) * k
+    for j in range(k):
+        f.append((last, e0 + j, e0 + (j + 1) % k))
+    return v, orient_outward(v, f)
+
+
+def _ray_ellipse(y0, c, phi, ry, rz):
+    """Distance along the ray (y0 + d cos phi, d sin phi) in a cross-section plane (y, z) to
+    the far side of the ellipse centred (c, 0) with radii ry, rz; 0 if it misses."""
+    if ry <= 0 or rz <= 0:
+        return 0.0
+    cy, sz = math.cos(phi), math.sin(phi)
+    a = cy * cy / (ry * ry) + sz * sz / (rz * rz)
+    b = 2 * (y0 - c) * cy / (ry * ry)
+    cc = (y0 - c) ** 2 / (ry * ry) - 1
+    disc = b * b - 4 * a * cc
+    if disc < 0:
+        return 0.0
+    return max(0.0, (-b + math.sqrt(disc)) / (2 * a))
+
+
+def _bump(x, centre, half):
+    """sqrt(1 - ((x - centre) / half)^2) inside, 0 outside: an ellipse's profile."""
+    t = (x - centre) / half
+    return math.sqrt(1 - t * t) if abs(t) < 1 else 0.0
+
+
+def bird_body():
+    """A streamlined bird body along +X (the head forward), Y up: a torso (an ellipsoid), a
+    raised head with a tapering beak, and a flat, widening tail, blended into one smooth
+    closed loft (a soft maximum of the parts' cross-sections, ray-cast from the axis)."""
+    x_tail, x_beak = -0.40, 0.33
+    y_axis = 0.015
+    stations = 56
+    around = 28
+    parts_at = []
+
+    def parts(x):
+        out = []
+        # torso: 0.44 m long, 0.17 m deep, 0.16 m wide, a little fuller at the chest
+        t = _bump(x, 0.0, 0.22)
+        chest = 1 + 0.06 * math.exp(-((x - 0.07) / 0.08) ** 2)
+        out.append((0.0, 0.085 * t * chest, 0.08 * t * chest))
+        # head: a sphere-like part above the front of the torso
+        h = _bump(x, 0.205, 0.075)
+        out.append((0.05, 0.058 * h, 0.054 * h))
+        # beak: a cone tapering from the head to a point
+        if 0.22 < x < x_beak:
+            s = (x - 0.22) / (x_beak - 0.22)
+            r = 0.026 * (1 - s) ** 0.75
+            out.append((0.042 - 0.008 * s, 0.8 * r, r))
+        # tail: thin in y, widening (a fan) towards its end
+        if -0.41 < x < -0.08:
+            s = (-0.08 - x) / (0.41 - 0.08)          # 0 at its root, 1 at its end
+            out.append((0.018, 0.03 * (1 - s) + 0.009 * s, 0.045 + 0.055 * s * s))
+        return out
+
+    def radius(x, phi):
+        d = [_ray_ellipse(y_axis, c, phi, ry, rz) for c, ry, rz in parts(x)]
+        p = 6.0
+        return sum(di ** p for di in d) ** (1 / p)
+
+    sections = []
+    for i in range(1, stations):
+        # denser stations near both ends, where the profile turns fastest
+        u = i / stations
+        x = x_tail + (x_beak - x_tail) * (0.5 - 0.5 * math.cos(math.pi * u))
+        ring = []
+        for j in range(around):
+            phi = 2 * math.pi * j / around
+            r = max(radius(x, phi), 0.002)
+            ring.append((x, y_axis + r * math.cos(phi), r * math.sin(phi)))
+        sections.append(ring)
+    # the tail ends in a flat edge: close it with a fan to the middle of the last ring
+    tail_centre = (sections[0][0][0] - 0.004, sum(p[1] for p in sections[0]) / around, 0.0)
+    beak_tip = (x_beak + 0.002, 0.034, 0.0)
+    return loft(sections, tail_centre, beak_tip)
+
+
+def bird_wing():
+    """A thin tapered wing: span along +Z from the root (z = -0.27) to the tip (z = +0.25),
+    leading edge towards +X, a symmetric airfoil section (NACA 00xx, thicker at the root),
+    swept back and rounded at the tip. Symmetric in y, so the other wing is this one turned
+    180 degrees about X."""
+    z_root, z_tip = -0.27, 0.25
+    spans = 24
+    around = 20
+    sections = []
+    for i in range(spans + 1):
+        s = i / spans                                   # 0 at the root, 1 at the tip
+        z = z_root + (z_tip - z_root) * s
+        # planform: chord 0.23 m at the root tapering to a rounded tip, leading edge swept back
+        chord = 0.23 * (1 - 0.45 * s) * math.sqrt(max(0.0, 1 - s ** 6)) + 0.012
+        x_le = 0.105 - 0.06 * s * s
+        x_le -= 0.5 * (0.23 * (1 - 0.45 * s) + 0.012 - chord) * 0.6
+        thick = 0.12 - 0.05 * s                          # thickness / chord
+        ring = []
+        for j in range(around):
+            th = 2 * math.pi * j / around
+            xi = (1 - math.cos(th)) / 2                  # 0 at the leading edge, 1 at the trailing
+            yt = 5 * thick * chord * (0.2969 * math.sqrt(xi) - 0.1260 * xi - 0.3516 * xi ** 2
+                                      + 0.2843 * xi ** 3 - 0.1036 * xi ** 4)
+            yt = max(yt, 0.0006)
+            y = yt if math.sin(th) > 0 else (-yt if math.sin(th) < 0 else 0.0)
+            ring.append((x_le - chord * xi, y, z))
+        sections.append(ring)
+    root_c = (sum(p[0] for p in sections[0]) / around, 0.0, z_root - 0.002)
+    tip_c = (sum(p[0] for p in sections[-1]) / around, 0.0, z_tip + 0.004)
+    return loft(sections, root_c, tip_c)
+
+
 # ---- writers ----------------------------------------------------------------------------
 
 
@@ -287,6 +423,20 @@ def main():
     write(os.path.join(out, "test", "open_box.obj"),
           obj(v, f, "guidesim test asset (scripts/make-assets.py): unit cube without its "
                     "top face\n(an open mesh: 4 open edges)"))
+
+    v, f = bird_body()
+    check_outward("bird_body", v, f)
+    write(os.path.join(out, "bird_body.obj"),
+          obj(v, f, "guidesim asset (scripts/make-assets.py): bird body, 0.73 m long along "
+                    "+X (head forward),\nY up: torso, head, beak and a flat fanned tail; "
+                    "closed, smooth"))
+
+    v, f = bird_wing()
+    check_outward("bird_wing", v, f)
+    write(os.path.join(out, "bird_wing.obj"),
+          obj(v, f, "guidesim asset (scripts/make-assets.py): bird wing, span along +Z from "
+                    "the root (z = -0.27)\nto the tip (z = 0.25), leading edge towards +X, "
+                    "thin tapered airfoil slab; closed"))
 
 
 if __name__ == "__main__":

@@ -405,8 +405,8 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
   b.loc = v.loc;
   MapView map(r_, v,
               {"name", "type", "shape", "density", "mass", "position", "rotation", "velocity",
-               "angular_velocity", "friction", "restitution", "material", "spawn_time", "visual",
-               "actuators", "deformable"});
+               "angular_velocity", "friction", "restitution", "damping", "material", "spawn_time",
+               "visual", "actuators", "deformable"});
   if (!map.ok()) return;
 
   if (auto x = map.Require("name")) {
@@ -471,6 +471,9 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
   }
   if (auto x = map.Get("friction")) r_.Number(*x, b.friction, Range::NonNegative());
   if (auto x = map.Get("restitution")) r_.Number(*x, b.restitution, Range::Closed(0, 1));
+  if (auto x = map.Get("damping"); x && !refuse_on_static("damping")) {
+    r_.Number(*x, b.damping, Range::NonNegative());
+  }
 
   if (auto x = map.Get("material")) {
     if (x->node.IsMap()) {
@@ -1071,10 +1074,6 @@ void CheckSupported(const Model& model, Diagnostics& diagnostics) {
       add(*b.deformable_loc, who + "deformable bodies are not supported yet (reserved for a "
                                    "later version of the format)");
     }
-  }
-  for (size_t i = 0; i < model.joints.size(); ++i) {
-    add(model.joints[i].loc, "joints[" + std::to_string(i) +
-                                 "]: joints are not supported yet (they land in a later release)");
   }
   std::stable_sort(found.begin(), found.end(), [](const Diagnostic& a, const Diagnostic& b) {
     if (a.loc.line != b.loc.line) return a.loc.line < b.loc.line;

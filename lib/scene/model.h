@@ -103,6 +103,7 @@ struct Body {
   Vec3 angular_velocity{0, 0, 0};    // world (unit: rad/s)
   double friction = 0.5;
   double restitution = 0.2;
+  double damping = 0;            // velocities decay as exp(-damping t): air drag (unit: 1/s)
   int material = -1;             // index into Model::materials
   double spawn_time = 0;         // (unit: s)
   std::optional<FileLoc> spawn_time_loc;  // set when the file gives spawn_time

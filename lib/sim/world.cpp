@@ -103,8 +103,32 @@ World::World(const Model& model) : model_(model), collision_(model) {
       g.has_rotation = true;
     }
   }
+  // Joints: set up at the initial poses; joined bodies never collide with each other.
+  LoadSolverBodies();
+  joints_.emplace(model, solver_bodies_);
+  for (const Joint& j : model.joints) {
+    collision_.IgnorePair(std::min(j.bodies[0], j.bodies[1]), std::max(j.bodies[0], j.bodies[1]));
+  }
   Guide();  // the actuator forces of the first timestep
 }
+
+namespace {
+// The poses of `state` as solver bodies (positions and orientations only).
+std::vector<SolverBody> Poses(const State& state) {
+  std::vector<SolverBody> bodies(state.bodies.size());
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    bodies[i].x = state.bodies[i].x;
+    bodies[i].q = state.bodies[i].q;
+  }
+  return bodies;
+}
+}  // namespace
+
+double World::JointAnchorSeparation(size_t j) const {
+  return joints_->AnchorSeparation(Poses(state_), j);
+}
+
+double World::JointHingeAngle(size_t j) const { return joints_->HingeAngle(Poses(state_), j); }
 
 Vec3 World::OriginPosition(size_t i, const BodyState& s) const {
   return s.x - s.q * info_[i].com_local;
@@ -315,11 +339,13 @@ void World::StoreSolverBodies() {
 }
 
 // One physics substep (the soft step, see contact_solver.h):
-//   kick:      v += h g for every dynamic body;
-//   solve:     warm start, then one sweep of the contacts with the push-out bias;
+//   kick:      v += h (g + F/m), w += h J^-1 M for every dynamic body;
+//   solve:     warm start, then one sweep of the joints and the contacts with the bias that
+//              corrects their position errors (the "displacement constraints");
 //   drift:     integrate the positions and orientations with the solved velocities (exact
 //              free rotation, gyroscopic term included);
-//   relax:     one sweep without the bias, then restitution for the impacts of this substep.
+//   relax:     one sweep of joints and contacts without the bias, then restitution for the
+//              impacts of this substep.
 // A body without contacts moves exactly as the free integrator says.
 void World::Substep() {
   LoadSolverBodies();
@@ -328,13 +354,23 @@ void World::Substep() {
     SolverBody& b = solver_bodies_[i];
     if (b.inv_mass == 0) continue;
     b.v += h_ * model_.gravity;
+    if (const double d = model_.bodies[i].damping; d > 0) {
+      // Implicit in h, so any damping stays stable: v /= 1 + h d.
+      b.v /= 1 + h_ * d;
+      b.w /= 1 + h_ * d;
+    }
     const GuidanceState& g = state_.guidance[i];
     if (g.has_translation) b.v += h_ * b.inv_mass * g.force;
     if (g.has_rotation) b.w += h_ * (b.inv_inertia * g.torque);
   }
-  const bool contacts = !solver_.contacts().empty();
+  const bool joints = !joints_->empty();
+  const bool contacts = !solver_.contacts().empty() || joints;
+  if (joints) {
+    joints_->WarmStart(&solver_bodies_);
+  }
   if (contacts) {
     solver_.WarmStart(&solver_bodies_);
+    if (joints) joints_->Solve(&solver_bodies_, h_, /*use_bias=*/true);
     solver_.Solve(&solver_bodies_, h_, /*use_bias=*/true);
   }
   for (size_t i = 0; i < solver_bodies_.size(); ++i) {
@@ -345,6 +381,7 @@ void World::Substep() {
     if (contacts) UpdateInverseInertia(i);
   }
   if (contacts) {
+    if (joints) joints_->Solve(&solver_bodies_, h_, /*use_bias=*/false);
     solver_.Solve(&solver_bodies_, h_, /*use_bias=*/false);
     solver_.Restitution(&solver_bodies_);
     state_.contacts_max = std::max(state_.contacts_max, solver_.ActiveCount());

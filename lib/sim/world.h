@@ -11,6 +11,7 @@
 #include "math/types.h"
 #include "scene/model.h"
 #include "sim/contact_solver.h"
+#include "sim/joint_solver.h"
 #include "sim/mass.h"
 
 namespace guidesim {
@@ -93,6 +94,10 @@ class World {
   // One control timestep dt = model.timestep, made of model.substeps physics substeps.
   void Step(const SubstepObserver& observer = nullptr);
 
+  // Joint j's anchor separation (m) and, for a hinge, its angle (rad), at the current state.
+  double JointAnchorSeparation(size_t j) const;
+  double JointHingeAngle(size_t j) const;
+
   // The contacts found at the start of the last timestep (world points and normals).
   const std::vector<Contact>& contacts() const { return contacts_; }
 
@@ -123,6 +128,7 @@ class World {
   ContactQuery query_;
   std::vector<Contact> contacts_;
   ContactSolver solver_;
+  std::optional<JointSolver> joints_;
   std::vector<std::optional<CardinalSpline>> paths_;      // per body, translation actuator
   std::vector<std::optional<QuatSpline>> rotation_paths_;  // per body, rotation actuator
   std::vector<SolverBody> solver_bodies_;

@@ -15,3 +15,6 @@ target_link_libraries(bench_collision PRIVATE benchmark::benchmark guidesim_coll
 
 add_executable(bench_guidance bench_guidance.cpp)
 target_link_libraries(bench_guidance PRIVATE benchmark::benchmark guidesim_control guidesim_warnings)
+
+add_executable(bench_joints bench_joints.cpp)
+target_link_libraries(bench_joints PRIVATE benchmark::benchmark guidesim_sim guidesim_warnings)

@@ -480,14 +480,11 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
     int line;
     std::string message;
   };
-  const int first_joint = LineOf(text, "  - type: hinge");
+  // Joints are supported: only the deformable body is refused.
   const std::vector<Expected> expected = {
       {LineOf(text, "deformable:"),
        "body 'jelly': deformable bodies are not supported yet (reserved for a later version of "
        "the format)"},
-      {first_joint, "joints[0]: joints are not supported yet (they land in a later release)"},
-      {first_joint + 5, "joints[1]: joints are not supported yet (they land in a later release)"},
-      {first_joint + 9, "joints[2]: joints are not supported yet (they land in a later release)"},
   };
   ASSERT_EQ(r.diagnostics.Total(), static_cast<int>(expected.size())) << r.diagnostics.Format();
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -496,7 +493,7 @@ TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
     EXPECT_EQ(d.message, expected[i].message);
   }
   // Columns: at the key for body parts. (Mesh shapes and visual meshes are supported.)
-  EXPECT_EQ(r.diagnostics.Items()[1].loc.col, 5);                               // type: hinge
+  EXPECT_EQ(r.diagnostics.Items()[0].loc.col, 5);  // "    deformable:"
 }
 
 TEST_F(scene_files, SupportedSceneLoadsWithChecksOn) {
@@ -942,6 +939,36 @@ TEST(scene_errors, ManyMistakesAreCountedBeyondTheCap) {
 TEST(scene_errors, MoreThanOneDocument) {
   ExpectOneError("guidesim: 1\nduration: 1\n---\nfps: 2\n", 4, 1,
                  "the scene file must hold one YAML document (found 2, separated by ---)");
+}
+
+}  // namespace
+}  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// `damping` (added to format v1): read on dynamic bodies, >= 0, refused on static ones.
+TEST(scene_loader, DampingKey) {
+  const std::string head = "guidesim: 1\nduration: 1\nbodies:\n";
+  LoadOptions options;
+  LoadResult ok = LoadSceneFromString(
+      head + "  - name: a\n    shape: {sphere: {radius: 1}}\n    damping: 0.5\n", "scene.yaml", ".",
+      options);
+  ASSERT_TRUE(ok.model) << ok.diagnostics.Format();
+  EXPECT_DOUBLE_EQ(ok.model->bodies[0].damping, 0.5);
+  LoadResult neg = LoadSceneFromString(
+      head + "  - name: a\n    shape: {sphere: {radius: 1}}\n    damping: -1\n", "scene.yaml", ".",
+      options);
+  EXPECT_FALSE(neg.model);
+  EXPECT_NE(neg.diagnostics.Format().find("scene.yaml:6:14: error: body 'a': damping"),
+            std::string::npos)
+      << neg.diagnostics.Format();
+  LoadResult st = LoadSceneFromString(head +
+                                          "  - name: a\n    type: static\n    shape: {sphere: "
+                                          "{radius: 1}}\n    damping: 0.5\n",
+                                      "scene.yaml", ".", options);
+  EXPECT_FALSE(st.model);
+  EXPECT_NE(st.diagnostics.Format().find("damping"), std::string::npos);
 }
 
 }  // namespace

@@ -7,3 +7,6 @@ guidesim_test(sim_mesh_contact_test SOURCES mesh_contact_test.cpp LIBS guidesim_
 guidesim_test(sim_guidance_test SOURCES guidance_test.cpp LIBS guidesim_sim)
 target_include_directories(sim_guidance_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 guidesim_test(sim_scene_test SOURCES scene_test.cpp LIBS guidesim_sim)
+guidesim_test(sim_joint_test SOURCES joint_test.cpp LIBS guidesim_sim)
+target_include_directories(sim_joint_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+guidesim_test(sim_bird_test SOURCES bird_test.cpp LIBS guidesim_sim)

@@ -1,0 +1,401 @@
+#include "sim/joint_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+// Joints in the soft step (Box2D v3's joints, brought to 3D). Per joint and per sweep, in this
+// order (the point last, as the constraint that matters most):
+//   limits     hinge lower/upper limit, ball swing cone: unilateral angular constraints,
+//              speculative like contacts (a gap may close within the substep, no more);
+//   angular    hinge: the two rotations off the axis; fixed: all three rotations;
+//   block      the bilateral rows solved together: the point (the anchors coincide, 3 rows)
+//              with the hinge's 2 rows off its axis or the fixed joint's 3 rotations — one
+//              block, so a joint under a lever-arm load yields with its true effective mass.
+// Position errors are corrected by a soft constraint (Box2D's b2MakeSoft) of kJointHertz,
+// at most a quarter of the substep rate, damping ratio kJointDampingRatio, in the biased
+// sweep; the relax sweep solves the velocities rigidly with no bias. Accumulated impulses
+// are kept in world axes and warm-start the next substep.
+//
+// Momentum: every impulse is applied equal and opposite. The point impulse acts on both
+// bodies at one world point (the midpoint of the two anchors), and angular impulses are pure
+// couples, so the total linear and angular momentum are unchanged up to round-off.
+
+namespace guidesim {
+namespace {
+
+// Box2D's joint softness is twice its contact stiffness, within its quarter-substep cap;
+// 240 Hz (half the substep rate) made the fixed joint under a bending load unstable.
+constexpr double kJointHertz = 120;        // stiffness of the position correction (Hz)
+constexpr double kJointHertzCap = 0.25;    // ... at most this times the substep rate
+constexpr double kJointDampingRatio = 2;   // its damping ratio (Box2D's default)
+// Viscous friction of the free rotations (hinge, ball), as a rate (1/s); 0: frictionless.
+// Off: it changes the pendulum's period (1.2% at 1/s) and, acting joint by joint, hardly damps
+// a chain's swing as a whole (docs/physics.md, Joints).
+constexpr double kJointFrictionRate = 0;
+
+struct Softness {
+  double bias_rate, mass_scale, impulse_scale;
+};
+Softness MakeSoft(double hertz, double zeta, double h) {
+  const double omega = 2 * kPi * hertz;
+  const double a1 = 2 * zeta + h * omega;
+  const double a2 = h * omega * a1;
+  const double a3 = 1 / (1 + a2);
+  return {omega / a1, a2 * a3, a3};
+}
+
+// Two unit vectors perpendicular to unit n (and to each other), from n alone.
+void Perpendiculars(const Vec3& n, Vec3* t1, Vec3* t2) {
+  const Vec3 other = std::abs(n.x()) < 0.57735 ? Vec3::UnitX() : Vec3::UnitY();
+  *t1 = n.cross(other).normalized();
+  *t2 = n.cross(*t1);
+}
+
+// Angular impulse L: -L on a, +L on b.
+void ApplyAngular(SolverBody& a, SolverBody& b, const Vec3& L) {
+  if (a.inv_mass > 0) a.w -= a.inv_inertia * L;
+  if (b.inv_mass > 0) b.w += b.inv_inertia * L;
+}
+
+// Linear impulse P at the world point p: -P on a, +P on b.
+void ApplyLinear(SolverBody& a, SolverBody& b, const Vec3& p, const Vec3& P) {
+  if (a.inv_mass > 0) {
+    a.v -= a.inv_mass * P;
+    a.w -= a.inv_inertia * (p - a.x).cross(P);
+  }
+  if (b.inv_mass > 0) {
+    b.v += b.inv_mass * P;
+    b.w += b.inv_inertia * (p - b.x).cross(P);
+  }
+}
+
+const Mat3& InvInertia(const SolverBody& b) {
+  static const Mat3 zero = Mat3::Zero();
+  return b.inv_mass > 0 ? b.inv_inertia : zero;
+}
+
+}  // namespace
+
+struct JointSolver::Joint {
+  JointType type = JointType::kHinge;
+  size_t a = 0, b = 0;                   // parent, child
+  Vec3 anchor_a{0, 0, 0}, anchor_b{0, 0, 0};  // body frames, from the centre of mass (m)
+  Vec3 axis_a{0, 1, 0}, axis_b{0, 1, 0};      // hinge axis in each body frame (unit)
+  Vec3 swing_a{0, 1, 0}, swing_b{0, 1, 0};    // ball cone reference axis in each body frame
+  Quat rel0 = Quat::Identity();          // conj(q_a) q_b at t = 0
+  bool has_limits = false;
+  double lower = 0, upper = 0;           // hinge limits (rad)
+  bool has_cone = false;
+  double cone = 0;                       // ball swing limit (rad)
+  // Accumulated impulses (world axes; on the child, the parent gets the opposite).
+  Vec3 linear{0, 0, 0};                  // point constraint (N s)
+  Vec3 angular{0, 0, 0};                 // hinge alignment or fixed orientation (N m s)
+  double lower_impulse = 0, upper_impulse = 0, cone_impulse = 0;  // >= 0 (N m s)
+};
+
+namespace {
+
+// Hinge angle of the child about the axis relative to the parent, 0 at t = 0: the twist
+// about the axis of the relative rotation d = conj(q_a) q_b conj(rel0) (parent frame).
+template <typename J>
+double AngleOf(const J& j, const SolverBody& A, const SolverBody& B) {
+  Quat d = (A.q.conjugate() * B.q) * j.rel0.conjugate();
+  if (d.w() < 0) d.coeffs() = -d.coeffs();
+  return 2 * std::atan2(d.vec().dot(j.axis_a), d.w());
+}
+
+// The ball's swing: angle between the two reference axes and the unit direction u about
+// which the child turning (relative to the parent) closes it. Returns false when undefined.
+template <typename J>
+bool SwingOf(const J& j, const SolverBody& A, const SolverBody& B, double* angle, Vec3* u) {
+  const Vec3 sa = A.q * j.swing_a, sb = B.q * j.swing_b;
+  *angle = std::acos(std::clamp(sa.dot(sb), -1.0, 1.0));
+  Vec3 n = sa.cross(sb);  // the child turning about n opens the swing
+  const double len = n.norm();
+  if (len < 1e-12) {
+    if (*angle < 1.0) return false;  // aligned: no swing, no direction
+    Vec3 t2;
+    Perpendiculars(sa, &n, &t2);     // opposite: any perpendicular
+  } else {
+    n /= len;
+  }
+  *u = -n;
+  return true;
+}
+
+// A unilateral angular constraint C >= 0 with dC/dt = u . (w_b - w_a), impulse lambda >= 0
+// (+lambda u on the child): speculative while C > 0, soft when violated and use_bias.
+void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
+                     bool use_bias, const Softness& soft, double* lambda) {
+  const double k = u.dot((InvInertia(A) + InvInertia(B)) * u);
+  if (k <= 0) return;
+  double bias = 0, mass_scale = 1, impulse_scale = 0;
+  if (C > 0) {
+    bias = C / h;
+  } else if (use_bias) {
+    bias = soft.bias_rate * C;
+    mass_scale = soft.mass_scale;
+    impulse_scale = soft.impulse_scale;
+  }
+  const double cdot = u.dot(B.w - A.w);
+  const double d = -mass_scale * (cdot + bias) / k - impulse_scale * *lambda;
+  const double next = std::max(*lambda + d, 0.0);
+  const double applied = next - *lambda;
+  *lambda = next;
+  if (applied != 0) ApplyAngular(A, B, applied * u);
+}
+
+
+// The bilateral rows of joint j solved together: the point (the anchors coincide; the impulse
+// acts at their midpoint on both bodies) and N angular rows (N = 2: the hinge's rotations off
+// its axis, N = 3: the fixed joint's rotation off its initial relative orientation).
+// K = J M^-1 J^T, d = -mass_scale K^-1 (Cdot + bias_rate C) - impulse_scale lambda.
+template <int N, typename J>
+void SolveBlock(J& j, SolverBody& A, SolverBody& B, bool use_bias, double bias_rate,
+                double mass_scale, double impulse_scale) {
+  constexpr int R = 3 + N;
+  const Mat3 Ia = InvInertia(A), Ib = InvInertia(B);
+  const Vec3 pa = A.x + A.q * j.anchor_a, pb = B.x + B.q * j.anchor_b;
+  const Vec3 p = 0.5 * (pa + pb);
+  const Vec3 ra = p - A.x, rb = p - B.x;
+  const Mat3 Sa = Skew(ra), Sb = Skew(rb);
+  const double m = (A.inv_mass > 0 ? A.inv_mass : 0) + (B.inv_mass > 0 ? B.inv_mass : 0);
+
+  Eigen::Matrix<double, 3, N> U;  // angular row directions (world)
+  Eigen::Matrix<double, N, 1> Cang;
+  Vec3 axis{0, 0, 0};
+  if constexpr (N == 2) {
+    axis = A.q * j.axis_a;
+    const Vec3 e = axis.cross(B.q * j.axis_b);  // the child's rotation off the axis (rad)
+    Vec3 t1, t2;
+    Perpendiculars(axis, &t1, &t2);
+    U.col(0) = t1;
+    U.col(1) = t2;
+    Cang = U.transpose() * e;
+  } else if constexpr (N == 3) {
+    Quat err = B.q * (A.q * j.rel0).conjugate();  // the child's rotation off its pose
+    if (err.w() < 0) err.coeffs() = -err.coeffs();
+    U = Mat3::Identity();
+    Cang = 2 * err.vec();
+  }
+
+  Eigen::Matrix<double, R, R> K;
+  K.template topLeftCorner<3, 3>() = m * Mat3::Identity() - Sa * Ia * Sa - Sb * Ib * Sb;
+  if constexpr (N > 0) {
+    const Eigen::Matrix<double, N, 3> Kal = U.transpose() * (Ia * Sa + Ib * Sb);
+    K.template bottomLeftCorner<N, 3>() = Kal;
+    K.template topRightCorner<3, N>() = Kal.transpose();
+    K.template bottomRightCorner<N, N>() = U.transpose() * (Ia + Ib) * U;
+  }
+  const Eigen::LDLT<Eigen::Matrix<double, R, R>> ldlt(K);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all()) return;
+
+  Eigen::Matrix<double, R, 1> cdot, C, lambda;
+  cdot.template head<3>() = (B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra));
+  C.template head<3>() = pb - pa;
+  lambda.template head<3>() = j.linear;
+  if constexpr (N > 0) {
+    cdot.template tail<N>() = U.transpose() * (B.w - A.w);
+    C.template tail<N>() = Cang;
+    lambda.template tail<N>() = U.transpose() * j.angular;
+  }
+  const Eigen::Matrix<double, R, 1> d =
+      -mass_scale * ldlt.solve(cdot + bias_rate * C) - impulse_scale * lambda;
+  j.linear += d.template head<3>();
+  ApplyLinear(A, B, p, d.template head<3>());
+  if constexpr (N > 0) {
+    const Vec3 before = j.angular;
+    j.angular = U * (lambda.template tail<N>() + d.template tail<N>());
+    // What the bodies have received so far: for a hinge, the warm start (at the pose of the
+    // biased sweep) applied only the part perpendicular to the axis.
+    const Vec3 received =
+        (N == 2 && use_bias) ? Vec3(before - axis * axis.dot(before)) : before;
+    ApplyAngular(A, B, j.angular - received);
+  }
+}
+
+
+// Joint friction: viscous damping of the joint's free relative rotation (hinge: about its
+// axis, N = 1; ball: all of it, N = 3), implicit: the fraction f = 1 - exp(-rate h) of that
+// relative angular velocity is taken off per substep, while the point (and the hinge's
+// alignment) rows keep their velocity: the impulse solves K dl = (0, -f Cdot_free) with the
+// joint's full K, so the damping acts with the inertia the joint really moves (a pendulum's
+// about its pivot), scale-free.
+template <int N, typename J>
+void Damp(const J& j, SolverBody& A, SolverBody& B, double f) {
+  constexpr int R = 3 + 3;
+  const Mat3 Ia = InvInertia(A), Ib = InvInertia(B);
+  const Vec3 pa = A.x + A.q * j.anchor_a, pb = B.x + B.q * j.anchor_b;
+  const Vec3 p = 0.5 * (pa + pb);
+  const Vec3 ra = p - A.x, rb = p - B.x;
+  const Mat3 Sa = Skew(ra), Sb = Skew(rb);
+  const double m = (A.inv_mass > 0 ? A.inv_mass : 0) + (B.inv_mass > 0 ? B.inv_mass : 0);
+  // Angular rows: the hinge's two perpendiculars then its axis; or x, y, z for the ball.
+  Mat3 U = Mat3::Identity();
+  if constexpr (N == 1) {
+    const Vec3 axis = A.q * j.axis_a;
+    Vec3 t1, t2;
+    Perpendiculars(axis, &t1, &t2);
+    U.col(0) = t1;
+    U.col(1) = t2;
+    U.col(2) = axis;
+  }
+  Eigen::Matrix<double, R, R> K;
+  K.topLeftCorner<3, 3>() = m * Mat3::Identity() - Sa * Ia * Sa - Sb * Ib * Sb;
+  const Mat3 Kal = U.transpose() * (Ia * Sa + Ib * Sb);
+  K.bottomLeftCorner<3, 3>() = Kal;
+  K.topRightCorner<3, 3>() = Kal.transpose();
+  K.bottomRightCorner<3, 3>() = U.transpose() * (Ia + Ib) * U;
+  const Eigen::LDLT<Eigen::Matrix<double, R, R>> ldlt(K);
+  if (ldlt.info() != Eigen::Success ||
+      !(ldlt.vectorD().array() > 1e-12 * K.diagonal().maxCoeff()).all()) {
+    return;
+  }
+  const Vec3 wrel_u = U.transpose() * (B.w - A.w);
+  Eigen::Matrix<double, R, 1> rhs = Eigen::Matrix<double, R, 1>::Zero();
+  for (int k = 3 - N; k < 3; ++k) rhs(3 + k) = -f * wrel_u(k);
+  const Eigen::Matrix<double, R, 1> d = ldlt.solve(rhs);
+  ApplyLinear(A, B, p, d.head<3>());
+  ApplyAngular(A, B, U * d.tail<3>());
+}
+
+}  // namespace
+
+JointSolver::JointSolver(const Model& model, const std::vector<SolverBody>& bodies) {
+  joints_.reserve(model.joints.size());
+  for (const guidesim::Joint& mj : model.joints) {
+    Joint j;
+    j.type = mj.type;
+    j.a = static_cast<size_t>(mj.bodies[0]);
+    j.b = static_cast<size_t>(mj.bodies[1]);
+    const SolverBody& A = bodies[j.a];
+    const SolverBody& B = bodies[j.b];
+    // A fixed joint without an anchor holds at the child's origin.
+    const Vec3 anchor = mj.anchor ? *mj.anchor : model.bodies[j.b].position;
+    j.anchor_a = A.q.conjugate() * (anchor - A.x);
+    j.anchor_b = B.q.conjugate() * (anchor - B.x);
+    j.rel0 = (A.q.conjugate() * B.q).normalized();
+    if (mj.type == JointType::kHinge) {
+      Vec3 axis = mj.axis ? *mj.axis : Vec3::UnitY();
+      axis.normalize();
+      j.axis_a = A.q.conjugate() * axis;
+      j.axis_b = B.q.conjugate() * axis;
+      if (mj.limits) {
+        j.has_limits = true;
+        j.lower = (*mj.limits)[0];
+        j.upper = (*mj.limits)[1];
+      }
+    }
+    if (mj.type == JointType::kBall) {
+      // The swing axis: from the anchor to the child's centre of mass at t = 0, or the
+      // child's local Y when the centre of mass is at the anchor.
+      const Vec3 d = B.x - anchor;
+      const Vec3 swing = d.norm() > 1e-9 ? Vec3(d.normalized()) : Vec3(B.q * Vec3::UnitY());
+      j.swing_a = A.q.conjugate() * swing;
+      j.swing_b = B.q.conjugate() * swing;
+      if (mj.cone) {
+        j.has_cone = true;
+        j.cone = *mj.cone;
+      }
+    }
+    joints_.push_back(j);
+  }
+}
+
+JointSolver::~JointSolver() = default;
+JointSolver::JointSolver(JointSolver&&) noexcept = default;
+JointSolver& JointSolver::operator=(JointSolver&&) noexcept = default;
+
+bool JointSolver::empty() const { return joints_.empty(); }
+
+void JointSolver::WarmStart(std::vector<SolverBody>* bodies) const {
+  for (const Joint& j : joints_) {
+    SolverBody& A = (*bodies)[j.a];
+    SolverBody& B = (*bodies)[j.b];
+    if (A.inv_mass == 0 && B.inv_mass == 0) continue;
+    Vec3 L = j.angular;
+    if (j.type == JointType::kHinge) {
+      const Vec3 axis = A.q * j.axis_a;
+      L -= axis * axis.dot(L);  // the alignment impulse is perpendicular to the axis
+      L += (j.lower_impulse - j.upper_impulse) * axis;
+    }
+    if (j.type == JointType::kBall && j.cone_impulse != 0) {
+      double angle;
+      Vec3 u;
+      if (SwingOf(j, A, B, &angle, &u)) L += j.cone_impulse * u;
+    }
+    if (L.squaredNorm() != 0) ApplyAngular(A, B, L);
+    if (j.linear.squaredNorm() != 0) {
+      const Vec3 p = 0.5 * ((A.x + A.q * j.anchor_a) + (B.x + B.q * j.anchor_b));
+      ApplyLinear(A, B, p, j.linear);
+    }
+  }
+}
+
+void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
+  const Softness soft = MakeSoft(std::min(kJointHertz, kJointHertzCap / h), kJointDampingRatio, h);
+  for (Joint& j : joints_) {
+    SolverBody& A = (*bodies)[j.a];
+    SolverBody& B = (*bodies)[j.b];
+    if (A.inv_mass == 0 && B.inv_mass == 0) {
+      j.linear.setZero();
+      j.angular.setZero();
+      j.lower_impulse = j.upper_impulse = j.cone_impulse = 0;
+      continue;
+    }
+    const double bias_rate = use_bias ? soft.bias_rate : 0.0;
+    const double mass_scale = use_bias ? soft.mass_scale : 1.0;
+    const double impulse_scale = use_bias ? soft.impulse_scale : 0.0;
+
+    if (use_bias && kJointFrictionRate > 0) {
+      const double f = 1 - std::exp(-kJointFrictionRate * h);
+      if (j.type == JointType::kHinge) Damp<1>(j, A, B, f);
+      if (j.type == JointType::kBall) Damp<3>(j, A, B, f);
+    }
+
+    // Limits.
+    if (j.type == JointType::kHinge && j.has_limits) {
+      const Vec3 axis = A.q * j.axis_a;
+      const double angle = AngleOf(j, A, B);
+      SolveUnilateral(A, B, axis, angle - j.lower, h, use_bias, soft, &j.lower_impulse);
+      SolveUnilateral(A, B, -axis, j.upper - angle, h, use_bias, soft, &j.upper_impulse);
+    }
+    if (j.type == JointType::kBall && j.has_cone) {
+      double angle;
+      Vec3 u;
+      if (SwingOf(j, A, B, &angle, &u)) {
+        SolveUnilateral(A, B, u, j.cone - angle, h, use_bias, soft, &j.cone_impulse);
+      } else {
+        j.cone_impulse = 0;
+      }
+    }
+
+    // The joint's bilateral rows in one block: the point (3 rows), plus the hinge's two
+    // rotations off its axis or the fixed joint's three rotations.
+    switch (j.type) {
+      case JointType::kBall: SolveBlock<0>(j, A, B, use_bias, bias_rate, mass_scale,
+                                           impulse_scale); break;
+      case JointType::kHinge: SolveBlock<2>(j, A, B, use_bias, bias_rate, mass_scale,
+                                            impulse_scale); break;
+      case JointType::kFixed: SolveBlock<3>(j, A, B, use_bias, bias_rate, mass_scale,
+                                            impulse_scale); break;
+    }
+  }
+}
+
+double JointSolver::AnchorSeparation(const std::vector<SolverBody>& bodies, size_t j) const {
+  const Joint& jt = joints_[j];
+  const SolverBody& A = bodies[jt.a];
+  const SolverBody& B = bodies[jt.b];
+  return ((B.x + B.q * jt.anchor_b) - (A.x + A.q * jt.anchor_a)).norm();
+}
+
+double JointSolver::HingeAngle(const std::vector<SolverBody>& bodies, size_t j) const {
+  const Joint& jt = joints_[j];
+  if (jt.type != JointType::kHinge) return 0;
+  return AngleOf(jt, bodies[jt.a], bodies[jt.b]);
+}
+
+}  // namespace guidesim

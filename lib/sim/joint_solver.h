@@ -1,0 +1,44 @@
+#pragma once
+// Joints (scene format: hinge, ball, fixed), the paper's articulated structures (section 2.1):
+// constraints between bodies, solved inside every substep together with the contacts, in the
+// same soft-step scheme (contact_solver.h) — the modern form of the paper's "displacement
+// constraints" that restore the joints whatever the actuators ask (section 5.1).
+#include <vector>
+
+#include "math/types.h"
+#include "scene/model.h"
+#include "sim/contact_solver.h"
+
+namespace guidesim {
+
+class JointSolver {
+ public:
+  // The joints of `model`, set up from the bodies' poses at t = 0 (`bodies`, one per
+  // Model::bodies entry): anchors and axes are stored in each body's frame, and a hinge's
+  // angle (for its limits) is 0 at the initial pose, as the format says.
+  JointSolver(const Model& model, const std::vector<SolverBody>& bodies);
+  ~JointSolver();
+  JointSolver(JointSolver&&) noexcept;
+  JointSolver& operator=(JointSolver&&) noexcept;
+
+  bool empty() const;
+  // Re-applies the accumulated impulses of the previous substep.
+  void WarmStart(std::vector<SolverBody>* bodies) const;
+  // One sweep over the joints; `use_bias` corrects the position error (Solve), else only
+  // velocities (Relax).
+  void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias);
+
+  // World distance between the two anchor points of joint j (unit: m).
+  double AnchorSeparation(const std::vector<SolverBody>& bodies, size_t j) const;
+  // Hinge j's angle: the child's rotation about the axis relative to the parent, 0 at t = 0
+  // (unit: rad).
+  double HingeAngle(const std::vector<SolverBody>& bodies, size_t j) const;
+
+ private:
+  // Per joint: bodies, anchors and axes in the body frames, reference orientation, effective
+  // masses and accumulated impulses (see joint_solver.cpp).
+  struct Joint;
+  std::vector<Joint> joints_;
+};
+
+}  // namespace guidesim
