@@ -1,7 +1,7 @@
-add_library(guidesim_app commands.cpp)
+add_library(guidesim_app commands.cpp diff.cpp)
 target_include_directories(guidesim_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(guidesim_app PUBLIC guidesim_render guidesim_sim guidesim_io
-  PRIVATE guidesim_warnings)
+  PRIVATE nlohmann_json::nlohmann_json guidesim_warnings)
 
 add_executable(guidesim main.cpp)
 target_link_libraries(guidesim PRIVATE guidesim_app CLI11::CLI11 guidesim_warnings)

@@ -9,6 +9,8 @@
 #include <iostream>
 
 #include "core/atomic_file.h"
+#include "core/progress.h"
+#include "io/frame_writer.h"
 #include "io/png.h"
 #include "render/renderer.h"
 #include "scene/loader.h"
@@ -240,15 +242,18 @@ int RunSimulate(const SimulateArgs& args) {
     AppendTelemetryRows(world, &rows);
   }
   const std::int64_t steps = StepCount(*model);
+  Progress progress(static_cast<long>(steps), "steps", !args.quiet && Progress::StderrIsTerminal());
   const auto t0 = Clock::now();
   for (std::int64_t s = 0; s < steps; ++s) {
     world.Step();
+    progress.Update(static_cast<long>(s + 1));
     if (csv) {
       AppendTelemetryRows(world, &rows);
       if (rows.size() > (1u << 20) && !flush_rows()) break;
     }
   }
   const double wall = SecondsSince(t0);
+  progress.Finish();
   if (csv) {
     if (!flush_rows()) {
       std::cerr << "guidesim: error: cannot write '" << args.csv << "': " << std::strerror(errno)
@@ -267,6 +272,10 @@ int RunSimulate(const SimulateArgs& args) {
                   steps > 0 ? 1000.0 * wall / static_cast<double>(steps) : 0.0,
                   world.state().contacts_max);
     std::cout << line << "\n";
+  } else {
+    std::printf("simulated %lld steps (%.3g s of animation) in %.2f s (%.1f steps/s)\n",
+                static_cast<long long>(steps), world.state().time, wall,
+                wall > 0 ? static_cast<double>(steps) / wall : 0.0);
   }
   return kExitOk;
 }
@@ -323,22 +332,27 @@ int RunRender(const RenderArgs& args) {
   OverlayBuilder overlay(world);
   Image image;
   int written = 0;
+  Progress progress(last - first + 1, "frames", !args.quiet && Progress::StderrIsTerminal());
   const auto t0 = Clock::now();
+  // Simulation and rendering here; encoding and writing on the writer's threads, overlapping.
+  FrameWriter writer(args.encode_threads);
   const bool ok = RunFrames(world, first, last, [&](int i, const std::vector<BodyPose>& poses) {
     if (!options.overlays.empty()) renderer->SetOverlay(overlay.Frame(poses));
     if (!renderer->Render(poses, &image, &error)) return false;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
-    error = WritePng((dir / name).string(), image);
-    if (!error.empty()) return false;
+    if (!writer.Submit((dir / name).string(), image)) return false;
     ++written;
+    progress.Update(written);
     return true;
   }, [&](const World&) {
     if (!options.overlays.empty()) overlay.Step();
     return true;
   });
-  if (!ok) {
-    std::cerr << "guidesim render: error: " << error << "\n";
+  const std::string write_error = writer.Finish();
+  progress.Finish();
+  if (!ok || !write_error.empty()) {
+    std::cerr << "guidesim render: error: " << (write_error.empty() ? error : write_error) << "\n";
     return kExitFailure;
   }
   const double wall = SecondsSince(t0);

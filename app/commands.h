@@ -17,6 +17,7 @@ struct SimulateArgs {
   std::string scene;
   std::string csv;
   bool stats = false;
+  bool quiet = false;            // no progress bar
 };
 
 struct RenderArgs {
@@ -25,6 +26,8 @@ struct RenderArgs {
   std::string frames;            // "A:B"
   std::optional<int> width, height, samples;
   std::optional<std::string> overlay;  // "paths,targets,..." or "none"; default: the scene's
+  bool quiet = false;            // no progress bar
+  int encode_threads = 1;        // PNG encoding threads beside rendering; 0: inline
 };
 
 int RunCheck(const CheckArgs& args);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/diff.h"
 #include "guidesim/version.h"
 
 int main(int argc, char** argv) {
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
   sim_cmd->add_flag("--stats", sim.stats,
                     "Print 'stats: steps=N wall_s=X ms_per_step=Y contacts_max=Z' at the end");
+  sim_cmd->add_flag("-q,--quiet", sim.quiet, "No progress bar (it is drawn only on a terminal)");
 
   RenderArgs render;
   CLI::App* render_cmd =
@@ -52,6 +54,29 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--overlay", render.overlay,
                          "Debug overlays, comma-separated: paths, targets, trails, forces, "
                          "contacts; or none (default: the scene's render.overlay)");
+  render_cmd->add_flag("-q,--quiet", render.quiet,
+                       "No progress bar (it is drawn only on a terminal)");
+  render_cmd->add_option("--encode-threads", render.encode_threads,
+                         "Threads that encode and write PNGs while the next frame renders "
+                         "(0: none, encode in turn; the bytes are the same either way)")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
+
+  DiffArgs diff;
+  CLI::App* diff_cmd = app.add_subcommand(
+      "diff", "Compare two frame folders (frame_*.png, matched by name) or two PNG files");
+  diff_cmd->add_option("ref", diff.ref, "Reference folder or PNG file")->required();
+  diff_cmd->add_option("new", diff.cand, "New folder or PNG file (same kind as REF)")->required();
+  diff_cmd->add_option("--max-diff", diff.max_diff,
+                       "A pixel differs when a channel differs by more than N, 0..255 (default 0)")
+      ->check(CLI::Range(0, 255));
+  diff_cmd->add_option("--max-fraction", diff.max_fraction,
+                       "Allowed fraction of differing pixels per frame, 0..1 (default 0)")
+      ->check(CLI::Range(0.0, 1.0));
+  diff_cmd->add_option("--psnr", diff.min_psnr, "Minimum PSNR per frame in dB")
+      ->check(CLI::NonNegativeNumber);
+  diff_cmd->add_option("--out", diff.out, "Write heat-map difference images into this folder");
+  diff_cmd->add_option("--json", diff.json, "Write a machine-readable JSON report");
 
   try {
     app.parse(argc, argv);
@@ -65,5 +90,6 @@ int main(int argc, char** argv) {
   if (*check_cmd) return RunCheck(check);
   if (*sim_cmd) return RunSimulate(sim);
   if (*render_cmd) return RunRender(render);
+  if (*diff_cmd) return RunDiff(diff);
   return kExitUsage;
 }

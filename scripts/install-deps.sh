@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libosmesa6-dev libqhull-dev
-  libyaml-cpp-dev libpng-dev libcli11-dev zlib1g-dev
+  libyaml-cpp-dev libpng-dev libcli11-dev zlib1g-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

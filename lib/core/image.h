@@ -1,5 +1,6 @@
 #pragma once
 // An 8-bit sRGB RGB image, rows top to bottom, 3 bytes per pixel.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -11,10 +12,10 @@ struct Image {
   std::vector<std::uint8_t> rgb;  // width * height * 3 bytes, row 0 at the top
 
   Image() = default;
-  Image(int w, int h) : width(w), height(h), rgb(static_cast<size_t>(w) * h * 3, 0) {}
-  std::uint8_t* Pixel(int x, int y) { return rgb.data() + (static_cast<size_t>(y) * width + x) * 3; }
+  Image(int w, int h) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3, 0) {}
+  std::uint8_t* Pixel(int x, int y) { return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3; }
   const std::uint8_t* Pixel(int x, int y) const {
-    return rgb.data() + (static_cast<size_t>(y) * width + x) * 3;
+    return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3;
   }
 };
 

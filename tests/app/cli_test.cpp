@@ -318,3 +318,69 @@ TEST(Cli, TelemetryHasTheGuidanceColumns) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// Runs `cmd` under script(1), which gives it a terminal, and returns what it wrote there.
+std::string OnTerminal(const std::string& cmd) {
+  const fs::path out = Scratch("tty") / "typescript";
+  const std::string full = "script -qec '" + cmd + "' /dev/null > " + out.string() + " 2>&1";
+  EXPECT_EQ(std::system(full.c_str()), 0) << full;
+  return Slurp(out);
+}
+
+TEST(Cli, ProgressBarOnlyOnATerminal) {
+  const fs::path dir = Scratch("progress");
+  const std::string render = kBinary + " render " + kData + "small.yaml -o " + (dir / "a").string();
+  // On a terminal: a bar redrawn in place, then the summary line.
+  const std::string tty = OnTerminal(render);
+  EXPECT_NE(tty.find("\r["), std::string::npos) << tty;
+  EXPECT_NE(tty.find("/6 frames"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("wrote 6 frames"), std::string::npos) << tty;
+  // With -q: no bar, the summary line only.
+  const std::string quiet = OnTerminal(render + " -q");
+  EXPECT_EQ(quiet.find("\r["), std::string::npos) << quiet;
+  EXPECT_NE(quiet.find("wrote 6 frames"), std::string::npos) << quiet;
+  // Not a terminal: stderr stays empty.
+  const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + (dir / "b").string());
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(R"(^wrote 6 frames .* in [0-9.]+ s \([0-9.]+ fps\)\n$)")))
+      << r.out;
+  const CmdResult s = Guidesim("simulate " + kData + "small.yaml");
+  EXPECT_EQ(s.err, "");
+  EXPECT_TRUE(std::regex_search(s.out, std::regex(R"(^simulated 25 steps .* in [0-9.]+ s)")))
+      << s.out;
+  EXPECT_NE(OnTerminal(kBinary + " simulate " + kData + "small.yaml").find("/25 steps"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// Encoding on worker threads (pipelined with rendering) writes the same bytes as encoding in
+// turn on one thread.
+TEST(Cli, PipelinedOutputIsBitIdentical) {
+  const fs::path dir = Scratch("pipeline");
+  for (const char* t : {"0", "1", "3"}) {
+    const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + (dir / t).string() +
+                                 " --encode-threads " + t);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  for (int i = 0; i < 6; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    const std::string one = Slurp(dir / "0" / name);
+    ASSERT_FALSE(one.empty());
+    EXPECT_EQ(one, Slurp(dir / "1" / name)) << name;
+    EXPECT_EQ(one, Slurp(dir / "3" / name)) << name;
+  }
+}
+
+}  // namespace
+}  // namespace guidesim

@@ -18,3 +18,8 @@ target_link_libraries(bench_guidance PRIVATE benchmark::benchmark guidesim_contr
 
 add_executable(bench_joints bench_joints.cpp)
 target_link_libraries(bench_joints PRIVATE benchmark::benchmark guidesim_sim guidesim_warnings)
+
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_compile_definitions(bench_pipeline PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_pipeline PRIVATE benchmark::benchmark guidesim_render guidesim_sim
+  guidesim_io guidesim_warnings)

@@ -1,0 +1,279 @@
+#include "app/diff.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "core/atomic_file.h"
+#include "io/image_diff.h"
+#include "io/png.h"
+
+namespace guidesim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+enum class Status { kOk, kFail, kSizeMismatch, kUnreadable };
+
+const char* StatusName(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kFail: return "FAIL";
+    case Status::kSizeMismatch: return "SIZE";
+    case Status::kUnreadable: return "UNREADABLE";
+  }
+  return "?";
+}
+
+const char* StatusJson(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kFail: return "fail";
+    case Status::kSizeMismatch: return "size_mismatch";
+    case Status::kUnreadable: return "unreadable";
+  }
+  return "?";
+}
+
+struct FrameResult {
+  std::string name;
+  Status status = Status::kOk;
+  int max_diff = 0;
+  std::int64_t differing = 0;
+  std::int64_t pixels = 0;
+  double fraction = 0.0;
+  double psnr = 0.0;
+  int ref_w = 0, ref_h = 0, new_w = 0, new_h = 0;
+  std::string error;
+};
+
+bool IsFrameName(const std::string& n) {
+  return n.size() > 10 && n.rfind("frame_", 0) == 0 && n.compare(n.size() - 4, 4, ".png") == 0;
+}
+
+// Names of the frame_*.png regular files in `dir`, sorted. Empty string or error message.
+std::string ListFrames(const fs::path& dir, std::vector<std::string>* names) {
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  if (ec) return "cannot read folder '" + dir.string() + "': " + ec.message();
+  for (; it != end; it.increment(ec)) {
+    if (ec) return "cannot read folder '" + dir.string() + "': " + ec.message();
+    const std::string n = it->path().filename().string();
+    std::error_code ec2;
+    if (IsFrameName(n) && it->is_regular_file(ec2)) names->push_back(n);
+  }
+  std::sort(names->begin(), names->end());
+  return "";
+}
+
+std::string PsnrText(double p) {
+  if (std::isinf(p)) return "inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", p);
+  return buf;
+}
+
+FrameResult Compare(const std::string& name, const fs::path& ref, const fs::path& cand,
+                    const DiffArgs& args, Image* heat) {
+  FrameResult r;
+  r.name = name;
+  Image a, b;
+  std::string err = ReadPng(ref.string(), &a);
+  if (err.empty()) err = ReadPng(cand.string(), &b);
+  if (!err.empty()) {
+    r.status = Status::kUnreadable;
+    r.error = err;
+    return r;
+  }
+  r.ref_w = a.width, r.ref_h = a.height, r.new_w = b.width, r.new_h = b.height;
+  if (a.width != b.width || a.height != b.height) {
+    r.status = Status::kSizeMismatch;
+    return r;
+  }
+  r.max_diff = MaxChannelDiff(a, b);
+  r.differing = DifferingPixels(a, b, args.max_diff);
+  r.pixels = static_cast<std::int64_t>(a.width) * a.height;
+  r.fraction = DifferingFraction(a, b, args.max_diff);
+  r.psnr = Psnr(a, b);
+  const bool fraction_ok = r.fraction <= args.max_fraction;
+  const bool psnr_ok = !args.min_psnr || r.psnr >= *args.min_psnr;
+  r.status = fraction_ok && psnr_ok ? Status::kOk : Status::kFail;
+  if (heat) *heat = HeatMap(a, b);
+  return r;
+}
+
+json FrameJson(const FrameResult& r) {
+  json j;
+  j["name"] = r.name;
+  j["status"] = StatusJson(r.status);
+  if (r.status == Status::kOk || r.status == Status::kFail) {
+    j["max_diff"] = r.max_diff;
+    j["differing_pixels"] = r.differing;
+    j["pixels"] = r.pixels;
+    j["fraction"] = r.fraction;
+    if (std::isinf(r.psnr)) {
+      j["psnr"] = "inf";
+    } else {
+      j["psnr"] = r.psnr;
+    }
+  } else if (r.status == Status::kSizeMismatch) {
+    j["ref_size"] = {r.ref_w, r.ref_h};
+    j["new_size"] = {r.new_w, r.new_h};
+  } else {
+    j["error"] = r.error;
+  }
+  return j;
+}
+
+int Usage(const std::string& msg) {
+  std::cerr << "diff: error: " << msg << "\n";
+  return kExitUsage;
+}
+
+}  // namespace
+
+int RunDiff(const DiffArgs& args) {
+  if (args.max_diff < 0 || args.max_diff > 255) return Usage("--max-diff must be 0..255");
+  if (!(args.max_fraction >= 0.0 && args.max_fraction <= 1.0)) {
+    return Usage("--max-fraction must be 0..1");
+  }
+  if (args.min_psnr && !(std::isfinite(*args.min_psnr) && *args.min_psnr >= 0.0)) {
+    return Usage("--psnr must be a finite number of dB >= 0");
+  }
+  const fs::path ref(args.ref), cand(args.cand);
+  std::error_code ec;
+  for (const fs::path& p : {ref, cand}) {
+    if (!fs::exists(p, ec)) return Usage("'" + p.string() + "' does not exist");
+  }
+  const bool ref_dir = fs::is_directory(ref, ec), cand_dir = fs::is_directory(cand, ec);
+  const bool ref_file = fs::is_regular_file(ref, ec), cand_file = fs::is_regular_file(cand, ec);
+  if (!((ref_dir && cand_dir) || (ref_file && cand_file))) {
+    return Usage("REF and NEW must be two folders or two PNG files: '" + ref.string() +
+                 "' is a " + (ref_dir ? "folder" : ref_file ? "file" : "special file") +
+                 ", '" + cand.string() + "' is a " +
+                 (cand_dir ? "folder" : cand_file ? "file" : "special file"));
+  }
+  if (!args.out.empty()) {
+    // Heat maps carry the frames' names: never write them over REF's or NEW's frames.
+    for (const fs::path& p : {ref, cand}) {
+      const fs::path dir = ref_dir ? p : p.parent_path().empty() ? fs::path(".") : p.parent_path();
+      if (fs::exists(args.out, ec) && fs::equivalent(args.out, dir, ec)) {
+        return Usage("--out '" + args.out + "' must not be REF's or NEW's folder");
+      }
+    }
+  }
+
+  // The pairs to compare, and the frames present on one side only.
+  std::vector<std::string> names, missing, extra;
+  if (ref_dir) {
+    std::vector<std::string> rn, nn;
+    std::string err = ListFrames(ref, &rn);
+    if (err.empty()) err = ListFrames(cand, &nn);
+    if (!err.empty()) {
+      std::cerr << "diff: error: " << err << "\n";
+      return kExitFailure;
+    }
+    std::set_intersection(rn.begin(), rn.end(), nn.begin(), nn.end(), std::back_inserter(names));
+    std::set_difference(rn.begin(), rn.end(), nn.begin(), nn.end(), std::back_inserter(missing));
+    std::set_difference(nn.begin(), nn.end(), rn.begin(), rn.end(), std::back_inserter(extra));
+  } else {
+    names.push_back(ref.filename().string());
+  }
+
+  if (!args.out.empty()) {
+    fs::create_directories(args.out, ec);
+    if (ec || !fs::is_directory(args.out)) {
+      std::cerr << "diff: error: cannot create folder '" << args.out << "'"
+                << (ec ? ": " + ec.message() : std::string()) << "\n";
+      return kExitFailure;
+    }
+  }
+
+  std::vector<FrameResult> results;
+  bool write_failed = false;
+  std::printf("%-24s %8s %10s %10s  %s\n", "frame", "max diff", "fraction", "PSNR dB",
+              "status");
+  for (const std::string& n : names) {
+    const fs::path rp = ref_dir ? ref / n : ref, np = ref_dir ? cand / n : cand;
+    Image heat;
+    FrameResult r = Compare(n, rp, np, args, args.out.empty() ? nullptr : &heat);
+    if (r.status == Status::kUnreadable) {
+      std::printf("%-24s %8s %10s %10s  %s\n", n.c_str(), "-", "-", "-", StatusName(r.status));
+      std::cerr << "diff: error: " << r.error << "\n";
+    } else if (r.status == Status::kSizeMismatch) {
+      std::printf("%-24s %8s %10s %10s  %s (%dx%d vs %dx%d)\n", n.c_str(), "-", "-", "-",
+                  StatusName(r.status), r.ref_w, r.ref_h, r.new_w, r.new_h);
+    } else {
+      std::printf("%-24s %8d %10.6f %10s  %s\n", n.c_str(), r.max_diff, r.fraction,
+                  PsnrText(r.psnr).c_str(), StatusName(r.status));
+      if (!args.out.empty()) {
+        const std::string err = WritePng((fs::path(args.out) / n).string(), heat);
+        if (!err.empty()) {
+          std::cerr << "diff: error: " << err << "\n";
+          write_failed = true;
+        }
+      }
+    }
+    results.push_back(std::move(r));
+  }
+  for (const std::string& n : missing) std::printf("%-24s missing from NEW\n", n.c_str());
+  for (const std::string& n : extra) std::printf("%-24s extra in NEW\n", n.c_str());
+
+  int failed = 0, size_mismatches = 0;
+  for (const FrameResult& r : results) {
+    if (r.status == Status::kFail || r.status == Status::kUnreadable) ++failed;
+    if (r.status == Status::kSizeMismatch) ++size_mismatches;
+  }
+  const bool nothing = names.empty() && missing.empty() && extra.empty();
+  const bool ok = failed == 0 && size_mismatches == 0 && missing.empty() && extra.empty() &&
+                  !nothing;
+  if (nothing) std::cerr << "diff: error: no frame_*.png files in REF or NEW\n";
+  std::printf("diff: %zu frames compared, %d failed, %zu missing, %zu extra, %d size "
+              "mismatches: %s\n",
+              names.size(), failed, missing.size(), extra.size(), size_mismatches,
+              ok ? "OK" : "FAILED");
+  std::fflush(stdout);
+
+  if (!args.json.empty()) {
+    json j;
+    j["ref"] = args.ref;
+    j["new"] = args.cand;
+    j["max_diff"] = args.max_diff;
+    j["max_fraction"] = args.max_fraction;
+    j["min_psnr"] = args.min_psnr ? json(*args.min_psnr) : json(nullptr);
+    j["frames"] = json::array();
+    json sizes = json::array();
+    for (const FrameResult& r : results) {
+      j["frames"].push_back(FrameJson(r));
+      if (r.status == Status::kSizeMismatch) {
+        sizes.push_back({{"name", r.name},
+                         {"ref_size", {r.ref_w, r.ref_h}},
+                         {"new_size", {r.new_w, r.new_h}}});
+      }
+    }
+    j["missing"] = missing;
+    j["extra"] = extra;
+    j["size_mismatches"] = sizes;
+    j["summary"] = {{"compared", names.size()}, {"failed", failed},
+                    {"missing", missing.size()}, {"extra", extra.size()},
+                    {"size_mismatches", size_mismatches}, {"ok", ok}};
+    const std::string err = WriteFileAtomically(args.json, j.dump(2) + "\n");
+    if (!err.empty()) {
+      std::cerr << "diff: error: " << err << "\n";
+      write_failed = true;
+    }
+  }
+  return ok && !write_failed ? kExitOk : kExitFailure;
+}
+
+}  // namespace guidesim

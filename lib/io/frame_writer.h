@@ -1,0 +1,48 @@
+#pragma once
+// Pipelined frame output: PNG encoding and writing run on worker threads while the caller
+// simulates and renders the next frame. The queue is bounded (memory stays flat however many
+// frames a shot has), and each frame's bytes do not depend on the thread that wrote it.
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/image.h"
+
+namespace guidesim {
+
+class FrameWriter {
+ public:
+  // threads = 0 encodes and writes on the caller's thread, in Submit.
+  explicit FrameWriter(int threads, int max_queued = 2);
+  ~FrameWriter();
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+
+  // Queues `image` for `path` (written atomically); blocks while the queue is full. Returns
+  // false once any write has failed (Finish says why).
+  bool Submit(std::string path, Image image);
+  // Waits for every queued frame. Returns the first error, or an empty string.
+  std::string Finish();
+
+ private:
+  struct Job {
+    std::string path;
+    Image image;
+  };
+  void Work();
+  void Write(const Job& job);
+
+  std::mutex mutex_;
+  std::condition_variable has_job_, has_room_, idle_;
+  std::deque<Job> queue_;
+  std::vector<std::thread> workers_;
+  int busy_ = 0;
+  size_t max_queued_;
+  bool stop_ = false;
+  std::string error_;
+};
+
+}  // namespace guidesim
