@@ -12,6 +12,7 @@
 #include "core/progress.h"
 #include "io/frame_writer.h"
 #include "io/png.h"
+#include "io/video.h"
 #include "render/renderer.h"
 #include "scene/loader.h"
 #include "sim/frames.h"
@@ -292,6 +293,15 @@ int RunRender(const RenderArgs& args) {
       return kExitUsage;
     }
   }
+  if (!args.video.empty() && !VideoWriter::SupportedExtension(args.video)) {
+    std::cerr << "guidesim render: error: --video: expected a .mp4, .webm or .gif file, got '"
+              << args.video << "'\n";
+    return kExitUsage;
+  }
+  if (args.no_frames && args.video.empty()) {
+    std::cerr << "guidesim render: error: --no-frames needs --video (it would write nothing)\n";
+    return kExitUsage;
+  }
   RenderOptions options = RenderOptions::FromModel(m);
   if (args.width) options.width = *args.width;
   if (args.height) options.height = *args.height;
@@ -323,6 +333,14 @@ int RunRender(const RenderArgs& args) {
   }
 
   std::string error;
+  VideoWriter video;
+  if (!args.video.empty()) {
+    error = video.Open(args.video, options.width, options.height, m.fps);
+    if (!error.empty()) {
+      std::cerr << "guidesim render: error: " << error << "\n";
+      return kExitFailure;
+    }
+  }
   std::unique_ptr<Renderer> renderer = Renderer::Create(m, options, &error);
   if (!renderer) {
     std::cerr << "guidesim render: error: " << error << "\n";
@@ -341,7 +359,11 @@ int RunRender(const RenderArgs& args) {
     if (!renderer->Render(poses, &image, &error)) return false;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
-    if (!writer.Submit((dir / name).string(), image)) return false;
+    if (!args.video.empty()) {
+      error = video.Write(image);
+      if (!error.empty()) return false;
+    }
+    if (!args.no_frames && !writer.Submit((dir / name).string(), image)) return false;
     ++written;
     progress.Update(written);
     return true;
@@ -349,15 +371,24 @@ int RunRender(const RenderArgs& args) {
     if (!options.overlays.empty()) overlay.Step();
     return true;
   });
-  const std::string write_error = writer.Finish();
+  std::string write_error = writer.Finish();
+  if (ok && write_error.empty() && !args.video.empty()) write_error = video.Close();
   progress.Finish();
   if (!ok || !write_error.empty()) {
     std::cerr << "guidesim render: error: " << (write_error.empty() ? error : write_error) << "\n";
     return kExitFailure;
   }
   const double wall = SecondsSince(t0);
-  std::printf("wrote %d frames (frame_%05d.png .. frame_%05d.png) to %s in %.2f s (%.2f fps)\n",
-              written, first, last, dir.string().c_str(), wall, wall > 0 ? written / wall : 0.0);
+  const double fps = wall > 0 ? written / wall : 0.0;
+  if (args.no_frames) {
+    std::printf("wrote %s (%d frames) in %.2f s (%.2f fps)\n", args.video.c_str(), written, wall,
+                fps);
+  } else {
+    std::printf("wrote %d frames (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
+                "(%.2f fps)\n",
+                written, first, last, dir.string().c_str(), args.video.empty() ? "" : " and ",
+                args.video.c_str(), wall, fps);
+  }
   return kExitOk;
 }
 

@@ -28,6 +28,8 @@ struct RenderArgs {
   std::optional<std::string> overlay;  // "paths,targets,..." or "none"; default: the scene's
   bool quiet = false;            // no progress bar
   int encode_threads = 1;        // PNG encoding threads beside rendering; 0: inline
+  std::string video;             // also pipe the frames into ffmpeg: .mp4, .webm or .gif
+  bool no_frames = false;        // with --video: no PNG files
 };
 
 int RunCheck(const CheckArgs& args);

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,8 @@
 
 int main(int argc, char** argv) {
   using namespace guidesim;
+  // A failed ffmpeg must give an error message, not kill us through its closed pipe.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"guidesim: guided physically-based animation, rendered offscreen to PNG frames",
                "guidesim"};
   app.set_version_flag("--version", std::string("guidesim ") + kVersion);
@@ -61,6 +64,9 @@ int main(int argc, char** argv) {
                          "(0: none, encode in turn; the bytes are the same either way)")
       ->check(CLI::Range(0, 16))
       ->capture_default_str();
+  render_cmd->add_option("--video", render.video,
+                         "Also write a video (.mp4, .webm or .gif) through the ffmpeg program");
+  render_cmd->add_flag("--no-frames", render.no_frames, "With --video: write no PNG frames");
 
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(

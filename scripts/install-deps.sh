@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libosmesa6-dev libqhull-dev
   libyaml-cpp-dev libpng-dev libcli11-dev zlib1g-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev ffmpeg
 )
 
 missing=()

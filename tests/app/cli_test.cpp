@@ -384,3 +384,56 @@ TEST(Cli, PipelinedOutputIsBitIdentical) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// --video pipes the frames into ffmpeg; each container has its magic bytes; --no-frames
+// writes no PNG; no ffmpeg on PATH is a clear error (exit 1); an unknown extension exit 2.
+TEST(Cli, VideoThroughFfmpeg) {
+  const fs::path dir = Scratch("video");
+  struct Case {
+    const char* ext;
+    std::string magic;
+    size_t offset;
+  };
+  for (const Case& c : {Case{"mp4", "ftyp", 4}, Case{"webm", "\x1a\x45\xdf\xa3", 0},
+                        Case{"gif", "GIF89a", 0}}) {
+    const fs::path out = dir / c.ext;
+    const fs::path file = dir / (std::string("shot.") + c.ext);
+    const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + out.string() +
+                                 " --no-frames --video " + file.string());
+    ASSERT_EQ(r.status, 0) << c.ext << ": " << r.err;
+    const std::string bytes = Slurp(file);
+    ASSERT_GT(bytes.size(), c.offset + c.magic.size()) << c.ext;
+    EXPECT_EQ(bytes.substr(c.offset, c.magic.size()), c.magic) << c.ext;
+    int pngs = 0;
+    for (const auto& e : fs::directory_iterator(out)) pngs += e.path().extension() == ".png";
+    EXPECT_EQ(pngs, 0) << c.ext;
+  }
+  // Frames and video together, at an odd size (padded for H.264).
+  const CmdResult both = Guidesim("render " + kData + "small.yaml -o " + (dir / "both").string() +
+                                  " --width 97 --height 63 --video " + (dir / "odd.mp4").string());
+  EXPECT_EQ(both.status, 0) << both.err;
+  EXPECT_TRUE(fs::exists(dir / "both" / "frame_00005.png"));
+  EXPECT_GT(fs::file_size(dir / "odd.mp4"), 100u);
+  // No ffmpeg.
+  const std::string cmd = "env PATH=/nonexistent " + kBinary + " render " + kData +
+                          "small.yaml -o " + (dir / "none").string() + " --video " +
+                          (dir / "none.mp4").string() + " >/dev/null 2>" + (dir / "err").string();
+  const int raw = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(raw), 1);
+  EXPECT_NE(Slurp(dir / "err").find("needs the ffmpeg program"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "none.mp4"));
+  // Usage mistakes.
+  EXPECT_EQ(Guidesim("render " + kData + "small.yaml -o " + (dir / "x").string() +
+                     " --video " + (dir / "x.avi").string())
+                .status,
+            2);
+  EXPECT_EQ(Guidesim("render " + kData + "small.yaml -o " + (dir / "x").string() + " --no-frames")
+                .status,
+            2);
+}
+
+}  // namespace
+}  // namespace guidesim

@@ -1,0 +1,31 @@
+#pragma once
+// Video output through the ffmpeg program: frames are piped to it as raw RGB. The file is
+// written under a temporary name and renamed when ffmpeg succeeds, like the frames.
+#include <cstdio>
+#include <string>
+
+#include "core/image.h"
+
+namespace guidesim {
+
+class VideoWriter {
+ public:
+  // True for the extensions guidesim can write: .mp4 (H.264), .webm (VP9), .gif.
+  static bool SupportedExtension(const std::string& path);
+  // The ffmpeg program on PATH, or an empty string.
+  static std::string FindFfmpeg();
+
+  ~VideoWriter();
+  // Starts ffmpeg for frames of width x height at fps. Empty string or an error message.
+  std::string Open(const std::string& path, int width, int height, double fps);
+  std::string Write(const Image& image);
+  // Ends the stream, waits for ffmpeg and renames the file into place.
+  std::string Close();
+
+ private:
+  std::string path_, tmp_, log_;
+  std::FILE* pipe_ = nullptr;
+  int width_ = 0, height_ = 0;
+};
+
+}  // namespace guidesim
