@@ -1,4 +1,4 @@
-add_library(guidesim_app commands.cpp diff.cpp)
+add_library(guidesim_app commands.cpp diff.cpp manifest.cpp)
 target_include_directories(guidesim_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(guidesim_app PUBLIC guidesim_render guidesim_sim guidesim_io
   PRIVATE nlohmann_json::nlohmann_json guidesim_warnings)

@@ -1,13 +1,18 @@
 #include "app/commands.h"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
+#include <csignal>
+#include <fstream>
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "app/manifest.h"
 #include "core/atomic_file.h"
 #include "core/progress.h"
 #include "io/frame_writer.h"
@@ -19,6 +24,7 @@
 #include "sim/mass.h"
 #include "sim/telemetry.h"
 #include "sim/world.h"
+#include "guidesim/version.h"
 
 namespace guidesim {
 namespace {
@@ -88,6 +94,18 @@ bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
     return false;
   }
   return true;
+}
+
+// Set by SIGINT: the render stops after the current frame.
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted = true; }
+
+std::string ReadWholeFile(const fs::path& p, bool* ok) {
+  std::ifstream in(p, std::ios::binary);
+  *ok = static_cast<bool>(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 // "paths,targets" -> overlays; "none" or "" -> no overlays.
@@ -332,6 +350,41 @@ int RunRender(const RenderArgs& args) {
     }
   }
 
+  // The folder's manifest: what shot its frames belong to.
+  Manifest manifest;
+  {
+    bool read = false;
+    const std::string scene_bytes = ReadWholeFile(args.scene, &read);
+    manifest.version = kVersion;
+    manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
+    manifest.fps = m.fps;
+    manifest.width = options.width;
+    manifest.height = options.height;
+    manifest.samples = options.samples;
+    manifest.frame_count = m.FrameCount();
+  }
+  const fs::path manifest_path = dir / "manifest.json";
+  std::map<std::string, std::string> existing;  // frames kept by --resume
+  if (fs::exists(manifest_path)) {
+    bool read = false;
+    Manifest old;
+    std::string why;
+    const std::string text = ReadWholeFile(manifest_path, &read);
+    const bool parsed = read && Manifest::FromJson(text, &old, &why);
+    if ((!parsed || !old.SameShot(manifest)) && !args.force) {
+      std::cerr << "guidesim render: error: output folder '" << dir.string()
+                << "' holds frames of another shot (different scene, guidesim version, fps, "
+                   "size or samples"
+                << (parsed ? "" : "; " + why)
+                << "): use --force to overwrite it, or choose another -o\n";
+      return kExitFailure;
+    }
+    if (parsed && old.SameShot(manifest) && args.resume && args.video.empty()) {
+      existing = old.frames;
+    }
+  }
+  auto write_manifest = [&]() { return WriteFileAtomically(manifest_path.string(), manifest.ToJson()); };
+
   std::string error;
   VideoWriter video;
   if (!args.video.empty()) {
@@ -354,27 +407,60 @@ int RunRender(const RenderArgs& args) {
   const auto t0 = Clock::now();
   // Simulation and rendering here; encoding and writing on the writer's threads, overlapping.
   FrameWriter writer(args.encode_threads);
+  int skipped = 0;
+  g_interrupted = false;
+  struct sigaction action {}, previous {};
+  action.sa_handler = OnInterrupt;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &previous);
   const bool ok = RunFrames(world, first, last, [&](int i, const std::vector<BodyPose>& poses) {
-    if (!options.overlays.empty()) renderer->SetOverlay(overlay.Frame(poses));
-    if (!renderer->Render(poses, &image, &error)) return false;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    const std::string state_hash = HashHex(HashPoses(poses));
+    if (auto it = existing.find(name); it != existing.end() && it->second == state_hash) {
+      Image kept;  // --resume: the file must be a valid PNG of the right size
+      if (ReadPng((dir / name).string(), &kept).empty() && kept.width == options.width &&
+          kept.height == options.height) {
+        manifest.frames[name] = state_hash;
+        ++skipped;
+        ++written;
+        progress.Update(written);
+        return !g_interrupted;
+      }
+    }
+    if (!options.overlays.empty()) renderer->SetOverlay(overlay.Frame(poses));
+    if (!renderer->Render(poses, &image, &error)) return false;
     if (!args.video.empty()) {
       error = video.Write(image);
       if (!error.empty()) return false;
     }
     if (!args.no_frames && !writer.Submit((dir / name).string(), image)) return false;
+    manifest.frames[name] = state_hash;
     ++written;
     progress.Update(written);
-    return true;
+    if (written % 25 == 0) {
+      error = write_manifest();
+      if (!error.empty()) return false;
+    }
+    return !g_interrupted;  // Ctrl-C: stop after this frame
   }, [&](const World&) {
     if (!options.overlays.empty()) overlay.Step();
     return true;
   });
+  sigaction(SIGINT, &previous, nullptr);
   std::string write_error = writer.Finish();
-  if (ok && write_error.empty() && !args.video.empty()) write_error = video.Close();
+  if (write_error.empty() && !args.no_frames) write_error = write_manifest();
+  const bool interrupted = g_interrupted;
+  if (ok && write_error.empty() && !args.video.empty() && !interrupted) write_error = video.Close();
   progress.Finish();
-  if (!ok || !write_error.empty()) {
+  if (interrupted && write_error.empty()) {
+    std::fprintf(stderr,
+                 "guidesim render: interrupted after %d frames; %s is valid: rerun with --resume "
+                 "to go on\n",
+                 written, manifest_path.string().c_str());
+    return 130;  // 128 + SIGINT, as shells report it
+  }
+  if ((!ok && !interrupted) || !write_error.empty()) {
     std::cerr << "guidesim render: error: " << (write_error.empty() ? error : write_error) << "\n";
     return kExitFailure;
   }
@@ -385,9 +471,10 @@ int RunRender(const RenderArgs& args) {
                 fps);
   } else {
     std::printf("wrote %d frames (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
-                "(%.2f fps)\n",
+                "(%.2f fps)%s\n",
                 written, first, last, dir.string().c_str(), args.video.empty() ? "" : " and ",
-                args.video.c_str(), wall, fps);
+                args.video.c_str(), wall, fps,
+                skipped ? (", " + std::to_string(skipped) + " kept by --resume").c_str() : "");
   }
   return kExitOk;
 }

@@ -30,6 +30,8 @@ struct RenderArgs {
   int encode_threads = 1;        // PNG encoding threads beside rendering; 0: inline
   std::string video;             // also pipe the frames into ffmpeg: .mp4, .webm or .gif
   bool no_frames = false;        // with --video: no PNG files
+  bool resume = false;           // keep the frames that match the folder's manifest
+  bool force = false;            // overwrite a folder made by another shot
 };
 
 int RunCheck(const CheckArgs& args);

@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--video", render.video,
                          "Also write a video (.mp4, .webm or .gif) through the ffmpeg program");
   render_cmd->add_flag("--no-frames", render.no_frames, "With --video: write no PNG frames");
+  render_cmd->add_flag("--resume", render.resume,
+                       "Skip frames whose files exist, are valid and match manifest.json");
+  render_cmd->add_flag("--force", render.force,
+                       "Overwrite an output folder made by another scene, version or settings");
 
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(

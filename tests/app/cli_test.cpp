@@ -186,10 +186,11 @@ TEST(Cli, RenderWritesFramesDeterministically) {
   }
   // Frames differ over time: the bodies move.
   EXPECT_NE(Slurp(dir / "a" / "frame_00000.png"), Slurp(dir / "a" / "frame_00005.png"));
-  // Nothing but the frames is left in the folder.
+  // Nothing but the frames and the manifest is left in the folder.
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "a")) ++files;
-  EXPECT_EQ(files, 6);
+  EXPECT_EQ(files, 7);
+  EXPECT_TRUE(fs::exists(dir / "a" / "manifest.json"));
 }
 
 TEST(Cli, RenderFrameRangeAndSize) {
@@ -198,7 +199,9 @@ TEST(Cli, RenderFrameRangeAndSize) {
                          " --frames 2:4 --width 40 --height 30 --samples 1");
   ASSERT_EQ(r.status, 0) << r.err;
   std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".png") names.push_back(e.path().filename().string());
+  }
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"frame_00002.png", "frame_00003.png",
                                              "frame_00004.png"}));
@@ -433,6 +436,73 @@ TEST(Cli, VideoThroughFfmpeg) {
   EXPECT_EQ(Guidesim("render " + kData + "small.yaml -o " + (dir / "x").string() + " --no-frames")
                 .status,
             2);
+}
+
+}  // namespace
+}  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// --resume keeps the frames that exist, are valid and match the manifest, and renders the
+// rest; a folder of another shot is refused unless --force.
+TEST(Cli, ResumeAndStaleFolders) {
+  const fs::path dir = Scratch("resume");
+  const std::string render = "render " + kData + "small.yaml -o " + (dir / "out").string();
+  ASSERT_EQ(Guidesim(render).status, 0);
+  const std::string f3 = Slurp(dir / "out" / "frame_00003.png");
+  const std::string f4 = Slurp(dir / "out" / "frame_00004.png");
+  fs::remove(dir / "out" / "frame_00003.png");
+  std::ofstream(dir / "out" / "frame_00004.png", std::ios::binary) << "garbage";
+  const CmdResult r = Guidesim(render + " --resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("4 kept by --resume"), std::string::npos) << r.out;
+  EXPECT_EQ(Slurp(dir / "out" / "frame_00003.png"), f3);
+  EXPECT_EQ(Slurp(dir / "out" / "frame_00004.png"), f4);
+  // Another scene in the same folder: refused, then --force.
+  std::string scene = Slurp(kData + "small.yaml");
+  scene.replace(scene.find("velocity: [1, 3, 0]"), 19, "velocity: [2, 3, 0]");
+  std::ofstream(dir / "other.yaml") << scene;
+  const std::string other = "render " + (dir / "other.yaml").string() + " -o " + (dir / "out").string();
+  const CmdResult stale = Guidesim(other + " --resume");
+  EXPECT_EQ(stale.status, 1);
+  EXPECT_NE(stale.err.find("holds frames of another shot"), std::string::npos) << stale.err;
+  EXPECT_EQ(Slurp(dir / "out" / "frame_00003.png"), f3);  // untouched
+  EXPECT_EQ(Guidesim(other + " --force").status, 0);
+  EXPECT_NE(Slurp(dir / "out" / "frame_00005.png"), Slurp(dir / "out" / "frame_00000.png"));
+}
+
+// Ctrl-C stops after the current frame with a valid manifest; --resume then finishes.
+TEST(Cli, InterruptLeavesAValidManifest) {
+  const fs::path dir = Scratch("interrupt");
+  const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/simply_implicit.yaml";
+  const std::string args = " render " + scene + " -o " + (dir / "out").string() +
+                           " --width 320 --height 180 --samples 1 --overlay none";
+  const std::string cmd = "timeout --preserve-status -s INT 1.5 " + kBinary + args + " >" + (dir / "o").string() +
+                          " 2>" + (dir / "e").string();
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  EXPECT_EQ(WEXITSTATUS(raw), 130) << Slurp(dir / "e");
+  EXPECT_NE(Slurp(dir / "e").find("interrupted after"), std::string::npos) << Slurp(dir / "e");
+  const std::string manifest = Slurp(dir / "out" / "manifest.json");
+  ASSERT_FALSE(manifest.empty());
+  int listed = 0;
+  for (size_t at = manifest.find("\"frame_0"); at != std::string::npos;
+       at = manifest.find("\"frame_0", at + 1)) {
+    ++listed;
+    Image img;
+    EXPECT_EQ(ReadPng((dir / "out" / manifest.substr(at + 1, 15)).string(), &img), "");
+  }
+  EXPECT_GT(listed, 0);
+  EXPECT_LT(listed, 601);  // it really stopped early
+  for (const auto& e : fs::directory_iterator(dir / "out")) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();  // no partial file
+  }
+  const CmdResult rest = Guidesim(args.substr(1) + " --resume");
+  ASSERT_EQ(rest.status, 0) << rest.err;
+  EXPECT_NE(rest.out.find("wrote 601 frames"), std::string::npos) << rest.out;
+  EXPECT_NE(rest.out.find(std::to_string(listed) + " kept by --resume"), std::string::npos)
+      << rest.out << " listed " << listed;
 }
 
 }  // namespace
