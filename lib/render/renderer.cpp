@@ -277,6 +277,7 @@ class OsMesaRenderer final : public Renderer {
   render::OverlayGeometry overlay_;          // built by SetOverlay, uploaded by Render
   bool overlay_dirty_ = false;
   GLsizei overlay_line_count_ = 0, overlay_sprite_count_ = 0;  // uploaded vertices
+  size_t overlay_line_bytes_ = 0, overlay_sprite_bytes_ = 0;    // allocated buffer sizes
 };
 
 OsMesaRenderer::~OsMesaRenderer() {
@@ -805,6 +806,17 @@ void OsMesaRenderer::SetOverlay(const OverlayData& overlay) {
   overlay_dirty_ = true;
 }
 
+// Uploads `bytes` into the bound array buffer, reallocating only when it outgrows the buffer
+// (to twice the size). A trail grows every frame; reallocating it every frame made llvmpipe
+// keep the old storage around, and memory grew with the frame count (90 MB over 1000 frames).
+void UploadGrowing(size_t bytes, const void* data, size_t* capacity) {
+  if (bytes > *capacity) {
+    *capacity = std::max<size_t>(2 * *capacity, std::max<size_t>(bytes, 4096));
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(*capacity), nullptr, GL_DYNAMIC_DRAW);
+  }
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
+}
+
 void OsMesaRenderer::UploadOverlay() {
   overlay_dirty_ = false;
   overlay_line_count_ = static_cast<GLsizei>(overlay_.lines.size());
@@ -827,8 +839,7 @@ void OsMesaRenderer::UploadOverlay() {
       }
     }
     glBindBuffer(GL_ARRAY_BUFFER, overlay_line_vbo_);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(overlay_.lines.size() * sizeof(V)),
-                 overlay_.lines.data(), GL_DYNAMIC_DRAW);
+    UploadGrowing(overlay_.lines.size() * sizeof(V), overlay_.lines.data(), &overlay_line_bytes_);
   }
   if (overlay_sprite_count_ > 0) {
     using V = render::OverlaySpriteVertex;
@@ -848,8 +859,8 @@ void OsMesaRenderer::UploadOverlay() {
       }
     }
     glBindBuffer(GL_ARRAY_BUFFER, overlay_sprite_vbo_);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(overlay_.sprites.size() * sizeof(V)),
-                 overlay_.sprites.data(), GL_DYNAMIC_DRAW);
+    UploadGrowing(overlay_.sprites.size() * sizeof(V), overlay_.sprites.data(),
+                  &overlay_sprite_bytes_);
   }
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
