@@ -18,3 +18,21 @@ add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(io)
 add_subdirectory(app)
+
+# The image regression set (scripts/regress.sh): shipped scenes against tests/golden/scenes.
+add_test(NAME regress COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regress.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(regress PROPERTIES
+  ENVIRONMENT "GUIDESIM=${PROJECT_BINARY_DIR}/app/guidesim;OUT=${PROJECT_BINARY_DIR}/regress"
+  TIMEOUT 600)
+
+# scripts/render-all.sh: renders the scenes it is given in parallel, fails if one fails.
+add_test(NAME render_all_renders_scenes COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render-all.sh -j 2
+  tests/app/data/small.yaml tests/app/data/rest.yaml -- --width 32 --height 32 --samples 1
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME render_all_fails_on_a_bad_scene COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render-all.sh
+  tests/app/data/small.yaml tests/app/data/bad.yaml -- --width 32 --height 32 --samples 1
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(render_all_fails_on_a_bad_scene PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(render_all_renders_scenes render_all_fails_on_a_bad_scene PROPERTIES
+  ENVIRONMENT "GUIDESIM=${PROJECT_BINARY_DIR}/app/guidesim;OUT_ROOT=${PROJECT_BINARY_DIR}/render-all")
