@@ -434,7 +434,8 @@ int RunRender(const RenderArgs& args) {
       error = video.Write(image);
       if (!error.empty()) return false;
     }
-    if (!args.no_frames && !writer.Submit((dir / name).string(), image)) return false;
+    // Moved, not copied: the renderer makes a new buffer for the next frame.
+    if (!args.no_frames && !writer.Submit((dir / name).string(), std::move(image))) return false;
     manifest.frames[name] = state_hash;
     ++written;
     progress.Update(written);

@@ -788,7 +788,10 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
   if (!CheckGl("rendering a frame", error)) return false;
-  if (out->width != w || out->height != h) *out = Image(w, h);
+  if (out->width != w || out->height != h ||
+      out->rgb.size() != static_cast<size_t>(w) * static_cast<size_t>(h) * 3) {
+    *out = Image(w, h);  // also after the caller moved the last frame's pixels away
+  }
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* src = readback_.data() + static_cast<size_t>(h - 1 - y) * w * 4;
     std::uint8_t* dst = out->Pixel(0, y);

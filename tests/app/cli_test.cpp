@@ -507,3 +507,33 @@ TEST(Cli, InterruptLeavesAValidManifest) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// A full disk (a 64 KiB tmpfs, which needs root: CI runs as root) is a clear error, exit 1,
+// and leaves no truncated frame: every PNG there reads back whole, no temporary file stays.
+TEST(Cli, FullDiskLeavesNoTruncatedFrame) {
+  const fs::path mnt = Scratch("fulldisk");
+  if (std::system(("mount -t tmpfs -o size=64k tmpfs " + mnt.string() + " 2>/dev/null").c_str()) !=
+      0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+  }
+  const CmdResult r = Guidesim("render " + kData + "small.yaml -o " + (mnt / "out").string() +
+                               " --width 320 --height 240");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(mnt / "out")) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    if (e.path().extension() != ".png") continue;
+    ++pngs;
+    Image img;
+    EXPECT_EQ(ReadPng(e.path().string(), &img), "") << e.path();
+  }
+  EXPECT_LT(pngs, 6);  // it did run out of space
+  std::system(("umount " + mnt.string()).c_str());
+}
+
+}  // namespace
+}  // namespace guidesim

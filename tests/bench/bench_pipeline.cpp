@@ -1,5 +1,5 @@
 // End-to-end frames per second (simulate, render, encode and write PNGs on a worker thread)
-// against render-only frames per second (simulate and render), on scenes/demo.yaml at
+// against render-only frames per second (simulate and render), on scenes/bird.yaml at
 // 1280x720 with 4x multisampling and shadows. Goal: end-to-end >= 90% of render-only.
 #include <benchmark/benchmark.h>
 
@@ -18,7 +18,7 @@ namespace {
 
 const Model& Demo() {
   static const Model model = [] {
-    LoadResult r = LoadScene(std::string(GUIDESIM_SOURCE_DIR) + "/scenes/demo.yaml");
+    LoadResult r = LoadScene(std::string(GUIDESIM_SOURCE_DIR) + "/scenes/bird.yaml");
     if (!r.model) {
       std::fprintf(stderr, "%s", r.diagnostics.Format().c_str());
       std::abort();
@@ -28,7 +28,7 @@ const Model& Demo() {
   return model;
 }
 
-// Frames 0..59 of the demo; `encode_threads` < 0 renders only.
+// Frames 0..59 of the bird; `encode_threads` < 0 renders only.
 void RunShot(benchmark::State& state, int encode_threads) {
   const Model& model = Demo();
   RenderOptions options = RenderOptions::FromModel(model);
@@ -58,7 +58,7 @@ void RunShot(benchmark::State& state, int encode_threads) {
     RunFrames(world, 0, 59, [&](int i, const std::vector<BodyPose>& poses) {
       renderer->Render(poses, &image, &error);
       if (encode_threads >= 0) {
-        writer.Submit((dir / ("frame_" + std::to_string(i) + ".png")).string(), image);
+        writer.Submit((dir / ("frame_" + std::to_string(i) + ".png")).string(), std::move(image));
       }
       ++frames;
       return true;
