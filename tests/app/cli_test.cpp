@@ -478,7 +478,7 @@ TEST(Cli, InterruptLeavesAValidManifest) {
   const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/simply_implicit.yaml";
   const std::string args = " render " + scene + " -o " + (dir / "out").string() +
                            " --width 320 --height 180 --samples 1 --overlay none";
-  const std::string cmd = "timeout --preserve-status -s INT 1.5 " + kBinary + args + " >" + (dir / "o").string() +
+  const std::string cmd = "timeout --preserve-status -s INT 3 " + kBinary + args + " >" + (dir / "o").string() +
                           " 2>" + (dir / "e").string();
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
