@@ -1,5 +1,7 @@
 #include "sim/contact_solver.h"
 
+#include "sim/soft.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -36,24 +38,6 @@ Vec3 RelativeVelocity(const SolverBody& a, const Vec3& ra, const SolverBody& b, 
   return (b.v + b.w.cross(rb)) - (a.v + a.w.cross(ra));
 }
 
-// Tangents of n: a fixed choice from n alone, so the same contact gets the same basis.
-void Tangents(const Vec3& n, Vec3* t1, Vec3* t2) {
-  const Vec3 other = std::abs(n.x()) < 0.57735 ? Vec3::UnitX() : Vec3::UnitY();
-  *t1 = n.cross(other).normalized();
-  *t2 = n.cross(*t1);
-}
-
-// Box2D's b2MakeSoft: a spring of `hertz` with damping ratio `zeta`, for substep h.
-struct Softness {
-  double bias_rate, mass_scale, impulse_scale;
-};
-Softness MakeSoft(double hertz, double zeta, double h) {
-  const double omega = 2 * kPi * hertz;
-  const double a1 = 2 * zeta + h * omega;
-  const double a2 = h * omega * a1;
-  const double a3 = 1 / (1 + a2);
-  return {omega / a1, a2 * a3, a3};
-}
 
 constexpr double kWarmStartMatch = 0.02;  // material points this close are the same (unit: m)
 
@@ -74,7 +58,7 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
     s.a = c.body_a;
     s.b = c.body_b;
     s.n = c.normal;
-    Tangents(s.n, &s.t1, &s.t2);
+    Perpendiculars(s.n, &s.t1, &s.t2);  // from n alone: the same contact, the same basis
     s.ra = c.point_a - A.x;
     s.rb = c.point_b - B.x;
     s.ca_local = A.q.conjugate() * (s.ra - c.round_a * s.n);

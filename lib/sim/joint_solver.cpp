@@ -1,5 +1,7 @@
 #include "sim/joint_solver.h"
 
+#include "sim/soft.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -30,28 +32,9 @@ namespace {
 constexpr double kJointHertz = 120;        // stiffness of the position correction (Hz)
 constexpr double kJointHertzCap = 0.25;    // ... at most this times the substep rate
 constexpr double kJointDampingRatio = 2;   // its damping ratio (Box2D's default)
-// Viscous friction of the free rotations (hinge, ball), as a rate (1/s); 0: frictionless.
-// Off: it changes the pendulum's period (1.2% at 1/s) and, acting joint by joint, hardly damps
-// a chain's swing as a whole (docs/physics.md, Joints).
-constexpr double kJointFrictionRate = 0;
+// Joints are frictionless: a body's `damping` (air drag) is what brings a chain to rest
+// (docs/physics.md, Joints).
 
-struct Softness {
-  double bias_rate, mass_scale, impulse_scale;
-};
-Softness MakeSoft(double hertz, double zeta, double h) {
-  const double omega = 2 * kPi * hertz;
-  const double a1 = 2 * zeta + h * omega;
-  const double a2 = h * omega * a1;
-  const double a3 = 1 / (1 + a2);
-  return {omega / a1, a2 * a3, a3};
-}
-
-// Two unit vectors perpendicular to unit n (and to each other), from n alone.
-void Perpendiculars(const Vec3& n, Vec3* t1, Vec3* t2) {
-  const Vec3 other = std::abs(n.x()) < 0.57735 ? Vec3::UnitX() : Vec3::UnitY();
-  *t1 = n.cross(other).normalized();
-  *t2 = n.cross(*t1);
-}
 
 // Angular impulse L: -L on a, +L on b.
 void ApplyAngular(SolverBody& a, SolverBody& b, const Vec3& L) {
@@ -217,50 +200,6 @@ void SolveBlock(J& j, SolverBody& A, SolverBody& B, bool use_bias, double bias_r
 }
 
 
-// Joint friction: viscous damping of the joint's free relative rotation (hinge: about its
-// axis, N = 1; ball: all of it, N = 3), implicit: the fraction f = 1 - exp(-rate h) of that
-// relative angular velocity is taken off per substep, while the point (and the hinge's
-// alignment) rows keep their velocity: the impulse solves K dl = (0, -f Cdot_free) with the
-// joint's full K, so the damping acts with the inertia the joint really moves (a pendulum's
-// about its pivot), scale-free.
-template <int N, typename J>
-void Damp(const J& j, SolverBody& A, SolverBody& B, double f) {
-  constexpr int R = 3 + 3;
-  const Mat3 Ia = InvInertia(A), Ib = InvInertia(B);
-  const Vec3 pa = A.x + A.q * j.anchor_a, pb = B.x + B.q * j.anchor_b;
-  const Vec3 p = 0.5 * (pa + pb);
-  const Vec3 ra = p - A.x, rb = p - B.x;
-  const Mat3 Sa = Skew(ra), Sb = Skew(rb);
-  const double m = (A.inv_mass > 0 ? A.inv_mass : 0) + (B.inv_mass > 0 ? B.inv_mass : 0);
-  // Angular rows: the hinge's two perpendiculars then its axis; or x, y, z for the ball.
-  Mat3 U = Mat3::Identity();
-  if constexpr (N == 1) {
-    const Vec3 axis = A.q * j.axis_a;
-    Vec3 t1, t2;
-    Perpendiculars(axis, &t1, &t2);
-    U.col(0) = t1;
-    U.col(1) = t2;
-    U.col(2) = axis;
-  }
-  Eigen::Matrix<double, R, R> K;
-  K.topLeftCorner<3, 3>() = m * Mat3::Identity() - Sa * Ia * Sa - Sb * Ib * Sb;
-  const Mat3 Kal = U.transpose() * (Ia * Sa + Ib * Sb);
-  K.bottomLeftCorner<3, 3>() = Kal;
-  K.topRightCorner<3, 3>() = Kal.transpose();
-  K.bottomRightCorner<3, 3>() = U.transpose() * (Ia + Ib) * U;
-  const Eigen::LDLT<Eigen::Matrix<double, R, R>> ldlt(K);
-  if (ldlt.info() != Eigen::Success ||
-      !(ldlt.vectorD().array() > 1e-12 * K.diagonal().maxCoeff()).all()) {
-    return;
-  }
-  const Vec3 wrel_u = U.transpose() * (B.w - A.w);
-  Eigen::Matrix<double, R, 1> rhs = Eigen::Matrix<double, R, 1>::Zero();
-  for (int k = 3 - N; k < 3; ++k) rhs(3 + k) = -f * wrel_u(k);
-  const Eigen::Matrix<double, R, 1> d = ldlt.solve(rhs);
-  ApplyLinear(A, B, p, d.head<3>());
-  ApplyAngular(A, B, U * d.tail<3>());
-}
-
 }  // namespace
 
 JointSolver::JointSolver(const Model& model, const std::vector<SolverBody>& bodies) {
@@ -348,12 +287,6 @@ void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias
     const double bias_rate = use_bias ? soft.bias_rate : 0.0;
     const double mass_scale = use_bias ? soft.mass_scale : 1.0;
     const double impulse_scale = use_bias ? soft.impulse_scale : 0.0;
-
-    if (use_bias && kJointFrictionRate > 0) {
-      const double f = 1 - std::exp(-kJointFrictionRate * h);
-      if (j.type == JointType::kHinge) Damp<1>(j, A, B, f);
-      if (j.type == JointType::kBall) Damp<3>(j, A, B, f);
-    }
 
     // Limits.
     if (j.type == JointType::kHinge && j.has_limits) {

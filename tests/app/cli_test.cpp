@@ -2,6 +2,8 @@
 // determinism of the CSV and of the frames.
 #include <gtest/gtest.h>
 
+#include "run_guidesim.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -17,46 +19,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(GUIDESIM_BINARY_DIR) + "/app/guidesim";
 const std::string kData = std::string(GUIDESIM_SOURCE_DIR) + "/tests/app/data/";
+using test::CmdResult;
+using test::Guidesim;
+using test::kBinary;
+using test::Slurp;
 
-struct CmdResult {
-  int status = -1;
-  std::string out, err;
-};
-
-fs::path Scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("guidesim_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs guidesim with `args` (already shell-quoted where needed).
-CmdResult Guidesim(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / "guidesim_cli_io";
-  fs::create_directories(dir);
-  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  const fs::path out = dir / ("out" + tag), err = dir / ("err" + tag);
-  const std::string cmd = kBinary + " " + args + " >" + out.string() + " 2>" + err.string() +
-                          " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  CmdResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+fs::path Scratch(const std::string& name) { return test::ScratchDir("guidesim_cli_" + name); }
 
 TEST(Cli, Version) {
   const CmdResult r = Guidesim("--version");
