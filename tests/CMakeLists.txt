@@ -3,6 +3,8 @@ function(guidesim_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main guidesim_warnings)
+  # Shared test helpers live under tests/ (sim/builders.h, sim/run.h, render/scenes.h, ...).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GUIDESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -23,3 +23,4 @@ add_executable(bench_pipeline bench_pipeline.cpp)
 target_compile_definitions(bench_pipeline PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_pipeline PRIVATE benchmark::benchmark guidesim_render guidesim_sim
   guidesim_io guidesim_warnings)
+target_include_directories(bench_joints PRIVATE ${PROJECT_SOURCE_DIR}/tests)

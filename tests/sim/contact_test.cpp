@@ -7,6 +7,7 @@
 
 #include "sim/builders.h"
 #include "sim/telemetry.h"
+#include "sim/run.h"
 #include "sim/world.h"
 
 namespace guidesim {
@@ -19,13 +20,7 @@ using test::SphereBody;
 
 constexpr double kG = 9.81;
 
-void Advance(World& w, double seconds, const std::function<void(const World&)>& each = nullptr) {
-  const int steps = static_cast<int>(std::lround(seconds / w.model().timestep));
-  for (int s = 0; s < steps; ++s) {
-    w.Step();
-    if (each) each(w);
-  }
-}
+using test::Advance;
 
 // A ball dropped from height H onto a plane with restitution e rebounds to e^2 H.
 double ReboundHeight(double e, double drop) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "sim/builders.h"
+#include "sim/run.h"
 #include "sim/world.h"
 
 namespace guidesim {
@@ -30,13 +31,7 @@ Body Guided(const std::vector<Vec3>& keys, double max_force, double basic_distan
   return b;
 }
 
-void Advance(World& w, double seconds, const std::function<void(const World&)>& each = nullptr) {
-  const int steps = static_cast<int>(std::lround(seconds / w.model().timestep));
-  for (int s = 0; s < steps; ++s) {
-    w.Step();
-    if (each) each(w);
-  }
-}
+using test::Advance;
 
 // Eq 3 matched to the integrator: in free space, with an unlimited actuator, one timestep
 // closes exactly alpha of the distance to the target — also from a moving state.

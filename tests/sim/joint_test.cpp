@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "sim/builders.h"
+#include "sim/run.h"
 #include "sim/world.h"
 
 namespace guidesim {
@@ -20,13 +21,7 @@ using test::SphereBody;
 
 constexpr double kG = 9.81;
 
-void Advance(World& w, double seconds, const std::function<void(const World&)>& each = nullptr) {
-  const int steps = static_cast<int>(std::lround(seconds / w.model().timestep));
-  for (int s = 0; s < steps; ++s) {
-    w.Step();
-    if (each) each(w);
-  }
-}
+using test::Advance;
 
 Body StaticSphere(const std::string& name, double radius, const Vec3& position) {
   Body b = SphereBody(name, radius, position);
@@ -205,24 +200,7 @@ TEST(joints, JointsConserveMomentumInZeroGravity) {
 
 // A chain of n capsule links (length 0.2 between caps, radius 0.03: 0.26 m each) along +X from
 // a static anchor at the origin, hinged about Z at their ends.
-Model Chain(int n, double duration) {
-  Model m = EmptyModel(duration);
-  m.bodies.push_back(StaticSphere("anchor", 0.02, Vec3(0, 0, 0)));
-  const double r = 0.03, len = 0.2, link = len + 2 * r;
-  for (int i = 0; i < n; ++i) {
-    Body b;
-    b.name = "link" + std::to_string(i);
-    b.shape.kind = ShapeKind::kCapsule;
-    b.shape.radius = r;
-    b.shape.length = len;
-    b.position = Vec3((i + 0.5) * link, 0, 0);
-    b.rotation = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()));  // local Y along X
-    b.material = 0;
-    m.bodies.push_back(b);
-    m.joints.push_back(MakeJoint(JointType::kHinge, i, i + 1, Vec3(i * link, 0, 0)));
-  }
-  return m;
-}
+Model Chain(int n, double duration) { return test::HingedChain(n, duration); }
 
 // Released from horizontal, the chain whips (its tip passes 11 m/s, its links hit each
 // other) and stays connected. The joints are frictionless, so it does not come to rest in

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "scene/loader.h"
+#include "sim/run.h"
 #include "sim/world.h"
 
 namespace guidesim {
@@ -17,10 +18,7 @@ Model Load(const std::string& yaml) {
   return r.model ? *r.model : Model{};
 }
 
-void Advance(World& w, double seconds) {
-  const int steps = static_cast<int>(std::lround(seconds / w.model().timestep));
-  for (int s = 0; s < steps; ++s) w.Step();
-}
+using test::Advance;
 
 // A box dropped on the bumpy triangle-mesh floor (bumps of a few cm) comes to rest on it:
 // it sinks less than 1 mm below the surface and settles under 1 cm/s. The floor's height
