@@ -6,8 +6,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include "collision/narrowphase.h"
 
@@ -235,6 +237,8 @@ struct CollisionWorld::Impl {
   std::vector<uint64_t> sorted_pairs;
   std::vector<int> bucket;
   std::vector<uint64_t> pairs;
+  size_t max_pairs = 0;          // this query's budget of candidate pairs
+  bool overflow = false;         // the budget ran out
   std::vector<ContactPoint> pts;
   std::vector<int> tris, stack;
   collision::Scratch scratch;
@@ -446,6 +450,10 @@ struct CollisionWorld::Impl {
   void AddPair(int i, int j) {
     const uint32_t a = static_cast<uint32_t>(std::min(i, j));
     const uint32_t b = static_cast<uint32_t>(std::max(i, j));
+    if (pairs.size() >= max_pairs) {
+      overflow = true;
+      return;
+    }
     pairs.push_back(uint64_t{a} << 32 | b);
   }
   static uint64_t CellKey(int x, int y, int z) {
@@ -512,7 +520,7 @@ struct CollisionWorld::Impl {
         }
       }
     }
-    for (size_t k = 0; k < n; ++k) {
+    for (size_t k = 0; k < n && !overflow; ++k) {
       const Cells& c = cells[k];
       const int i = items[k];
       for (int x = c.lo[0]; x <= c.hi[0]; ++x) {
@@ -533,7 +541,7 @@ struct CollisionWorld::Impl {
         }
       }
     }
-    for (size_t l = 0; l < large.size(); ++l) {
+    for (size_t l = 0; l < large.size() && !overflow; ++l) {
       const int kl = large[l];
       const int i = items[kl];
       for (size_t k = 0; k < n; ++k) {
@@ -567,8 +575,8 @@ struct CollisionWorld::Impl {
     pairs.swap(sorted_pairs);
   }
 
-  void Find(const std::vector<CollisionPose>& poses, const ContactQuery& query,
-            std::vector<Contact>* out) {
+  std::string Find(const std::vector<CollisionPose>& poses, const ContactQuery& query,
+                   std::vector<Contact>* out) {
     const size_t nb = model.bodies.size();
     if (poses.size() != nb) throw std::invalid_argument("FindContacts: one pose per body");
     if (!query.margins.empty() && query.margins.size() != nb) {
@@ -619,6 +627,11 @@ struct CollisionWorld::Impl {
       items.push_back(static_cast<int>(i));
     }
     pairs.clear();
+    overflow = false;
+    max_pairs = std::numeric_limits<size_t>::max();
+    if (query.pairs_per_shape > 0) {
+      max_pairs = query.pairs_per_shape * (items.size() + planes.size()) + 4096;
+    }
     GridPairs();
     // Planes against every active dynamic convex geometry.
     for (int p : planes) {
@@ -632,10 +645,21 @@ struct CollisionWorld::Impl {
         const double lowest = gp.plane_n.dot(c) - gp.plane_n.cwiseAbs().dot(e);
         if (lowest > gp.plane_d + mp) continue;
         if (Ignored(gp.body, g.body)) continue;
-        const uint32_t a = static_cast<uint32_t>(std::min<size_t>(i, static_cast<size_t>(p)));
-        const uint32_t b = static_cast<uint32_t>(std::max<size_t>(i, static_cast<size_t>(p)));
-        pairs.push_back(uint64_t{a} << 32 | b);
+        AddPair(static_cast<int>(i), p);
       }
+    }
+    if (overflow) {
+      // Bodies piled inside each other (all placed at one point, say): every pair of them is
+      // a candidate and the work grows with their square. Refused before it is done.
+      const Geom& ga = geoms[pairs.front() >> 32];
+      const Geom& gb = geoms[pairs.front() & 0xffffffffu];
+      const std::string a = model.bodies[static_cast<size_t>(ga.body)].name;
+      const std::string b = model.bodies[static_cast<size_t>(gb.body)].name;
+      pairs.clear();
+      return "more than " + std::to_string(max_pairs) + " pairs of shapes touching or near each "
+             "other (the limit is " + std::to_string(query.pairs_per_shape) + " per shape, "
+             "plus 4096): are bodies placed inside each other? ('" + a + "' and '" + b +
+             "' are one such pair)";
     }
     // Geometry order is (body, child) order: sorting the pairs sorts the contacts.
     SortPairs();
@@ -663,6 +687,7 @@ struct CollisionWorld::Impl {
       collision::CollideConvex(PlacedOf(i), PlacedOf(j), margin, &scratch, &pts);
       Emit(i, j, out);
     }
+    return "";
   }
 };
 
@@ -677,9 +702,9 @@ void CollisionWorld::IgnorePair(int a, int b) {
   if (it == v.end() || *it != b) v.insert(it, b);
 }
 
-void CollisionWorld::FindContacts(const std::vector<CollisionPose>& poses,
-                                  const ContactQuery& query, std::vector<Contact>* out) {
-  impl_->Find(poses, query, out);
+std::string CollisionWorld::FindContacts(const std::vector<CollisionPose>& poses,
+                                         const ContactQuery& query, std::vector<Contact>* out) {
+  return impl_->Find(poses, query, out);
 }
 
 }  // namespace guidesim

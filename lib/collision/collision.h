@@ -5,6 +5,7 @@
 // and mesh contacts are wrong on this platform: see docs/physics.md). FCL types never leave
 // lib/collision.
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -43,6 +44,10 @@ struct ContactQuery {
   std::vector<double> margins;
   // Per body: false leaves it out entirely (not spawned yet). Empty: all active.
   std::vector<char> active;
+  // The budget of candidate pairs (shapes whose boxes overlap) is this many per active shape,
+  // plus 4096; 0: no limit. Real piles have about 10 per shape; bodies placed inside each
+  // other have up to one per other shape, and the work grows with the square of their count.
+  size_t pairs_per_shape = 0;
 };
 
 class CollisionWorld {
@@ -59,9 +64,10 @@ class CollisionWorld {
   // All contacts at `poses` (one per body), appended to *out in a deterministic order:
   // sorted by (body_a, body_b), then in a fixed order within a pair. Up to 4 points per
   // convex pair (a manifold enough for resting contact: a box on a plane or a box gives 4),
-  // and per child for compounds; static-static pairs are skipped.
-  void FindContacts(const std::vector<CollisionPose>& poses, const ContactQuery& query,
-                    std::vector<Contact>* out);
+  // and per child for compounds; static-static pairs are skipped. Returns an empty string, or
+  // why it stopped, adding no contacts: the query's pair budget ran out.
+  std::string FindContacts(const std::vector<CollisionPose>& poses, const ContactQuery& query,
+                           std::vector<Contact>* out);
 
  private:
   struct Impl;

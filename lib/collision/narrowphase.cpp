@@ -975,61 +975,89 @@ void CollidePlane(const Placed& a, const Vec3& n, double d, double margin,
   }
 }
 
+namespace {
+
+// Width of the band of separations above the deepest point in which points count as the
+// support a body rests on (unit: m); see ReduceManifold.
+constexpr double kSupportBand = 1e-3;
+
+// The next point for a manifold that already holds `chosen` (1 to 3 points), among the
+// points `pick` accepts: the one farthest from the first, then the one spanning the largest
+// triangle, then the one adding the most area outside it. k when none adds anything.
+template <typename Pick>
+size_t NextManifoldPoint(const std::vector<ContactPoint>& p, const size_t* chosen, int count,
+                         const Pick& pick) {
+  const size_t k = p.size();
+  auto taken = [&](size_t i) {
+    for (int c = 0; c < count; ++c) {
+      if (chosen[c] == i) return true;
+    }
+    return false;
+  };
+  size_t best_i = k;
+  double best = 0;
+  if (count == 1) {
+    best = 1e-18;
+    for (size_t i = 0; i < k; ++i) {
+      if (taken(i) || !pick(i)) continue;
+      const double d = (p[i].pa - p[chosen[0]].pa).squaredNorm();
+      if (d > best) best = d, best_i = i;
+    }
+  } else if (count == 2) {
+    best = 1e-24;
+    for (size_t i = 0; i < k; ++i) {
+      if (taken(i) || !pick(i)) continue;
+      const Vec3 c = (p[chosen[1]].pa - p[chosen[0]].pa).cross(p[i].pa - p[chosen[0]].pa);
+      if (c.squaredNorm() > best) best = c.squaredNorm(), best_i = i;
+    }
+  } else if (count == 3) {
+    const Vec3 nrm = (p[chosen[1]].pa - p[chosen[0]].pa).cross(p[chosen[2]].pa - p[chosen[0]].pa);
+    best = 1e-24;
+    for (size_t i = 0; i < k; ++i) {
+      if (taken(i) || !pick(i)) continue;
+      for (int e = 0; e < 3; ++e) {
+        const Vec3& u = p[chosen[e]].pa;
+        const Vec3& v = p[chosen[(e + 1) % 3]].pa;
+        const Vec3& w = p[chosen[(e + 2) % 3]].pa;
+        const double side_w = (v - u).cross(w - u).dot(nrm);
+        const double side_q = (v - u).cross(p[i].pa - u).dot(nrm);
+        if (side_w * side_q < 0 && std::abs(side_q) > best) best = std::abs(side_q), best_i = i;
+      }
+    }
+  }
+  return best_i;
+}
+
+}  // namespace
+
+// The deepest point first, then the points spanning the largest area. The support (points
+// within kSupportBand of the deepest) is chosen before the speculative points farther apart,
+// which only fill the places it leaves: otherwise a hull resting flat on a plane (the torus:
+// a ring of vertices on the plane, the next ring 11 mm up, inside the margin) is held by one
+// touching point and three points in the air, and sinks and rocks.
 void ReduceManifold(std::vector<ContactPoint>* pts) {
   std::vector<ContactPoint>& p = *pts;
   const size_t k = p.size();
   if (k <= 4) return;
-  size_t i0 = 0;
-  for (size_t i = 1; i < k; ++i) {
-    if (p[i].sep < p[i0].sep - 1e-12) i0 = i;
-  }
-  size_t i1 = i0;
-  double best = -1;
-  for (size_t i = 0; i < k; ++i) {
-    const double d = (p[i].pa - p[i0].pa).squaredNorm();
-    if (d > best + 1e-18) {
-      best = d;
-      i1 = i;
-    }
-  }
-  size_t i2 = i0;
-  best = -1;
-  Vec3 nrm{0, 0, 0};
-  for (size_t i = 0; i < k; ++i) {
-    const Vec3 c = (p[i1].pa - p[i0].pa).cross(p[i].pa - p[i0].pa);
-    const double a = c.squaredNorm();
-    if (a > best + 1e-24) {
-      best = a;
-      i2 = i;
-      nrm = c;
-    }
-  }
-  ContactPoint out[4];
+  size_t chosen[4];
   int count = 0;
-  out[count++] = p[i0];
-  if (i1 != i0) out[count++] = p[i1];
-  if (i2 != i0 && i2 != i1 && best > 1e-24) {
-    out[count++] = p[i2];
-    // The point adding the most area outside the triangle.
-    const size_t tri[3] = {i0, i1, i2};
-    size_t i3 = k;
-    double gain = 1e-24;
-    for (size_t i = 0; i < k; ++i) {
-      if (i == i0 || i == i1 || i == i2) continue;
-      for (int e = 0; e < 3; ++e) {
-        const Vec3& u = p[tri[e]].pa;
-        const Vec3& v = p[tri[(e + 1) % 3]].pa;
-        const Vec3& w = p[tri[(e + 2) % 3]].pa;
-        const double side_w = (v - u).cross(w - u).dot(nrm);
-        const double side_q = (v - u).cross(p[i].pa - u).dot(nrm);
-        if (side_w * side_q < 0 && std::abs(side_q) > gain) {
-          gain = std::abs(side_q);
-          i3 = i;
-        }
-      }
-    }
-    if (i3 < k) out[count++] = p[i3];
+  chosen[0] = 0;
+  for (size_t i = 1; i < k; ++i) {
+    if (p[i].sep < p[chosen[0]].sep - 1e-12) chosen[0] = i;
   }
+  count = 1;
+  const double band = p[chosen[0]].sep + kSupportBand;
+  auto fill = [&](const auto& pick) {
+    while (count < 4) {
+      const size_t next = NextManifoldPoint(p, chosen, count, pick);
+      if (next == k) break;
+      chosen[count++] = next;
+    }
+  };
+  fill([&](size_t i) { return p[i].sep <= band; });
+  fill([](size_t) { return true; });
+  ContactPoint out[4];
+  for (int c = 0; c < count; ++c) out[c] = p[chosen[c]];
   p.assign(out, out + count);
 }
 

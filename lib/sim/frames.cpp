@@ -51,6 +51,7 @@ bool RunFrames(World& world, int first, int last,
         ++next;
       }
     });
+    if (world.failed()) return false;  // World::failure() says why; no frame saw the blow-up
     if (!stop && on_step && !on_step(world)) stop = true;
   }
   return !stop;

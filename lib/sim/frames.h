@@ -15,7 +15,8 @@ namespace guidesim {
 // `on_frame(i, poses)` for frames first..last in order (0-based, inclusive). The simulation
 // always starts where the world is (normally t = 0), so skipped frames are still simulated.
 // `on_step` (optional) is called after every control timestep. Returns false early when a
-// callback returns false.
+// callback returns false, or when
+// the world fails (World::failure()).
 bool RunFrames(World& world, int first, int last,
                const std::function<bool(int frame, const std::vector<BodyPose>& poses)>& on_frame,
                const std::function<bool(const World&)>& on_step = nullptr);

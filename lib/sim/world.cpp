@@ -5,12 +5,21 @@
 #include "control/actuator.h"
 #include "control/target.h"
 #include <cmath>
+#include <cstdio>
 
 namespace guidesim {
 namespace {
 
 // Time constant of the sensor's smoothing of external actions (unit: s); see World::Sense.
 constexpr double kSensorTime = 0.1;
+// A body is settled at the end of its path within this fraction of its basic distance (or
+// angle) from the last key; see World::Sense.
+constexpr double kSettledFraction = 0.1;
+// Collision detection's budget of candidate pairs per shape (see ContactQuery): real piles
+// have about 10; more means bodies placed inside each other.
+constexpr size_t kPairsPerShape = 64;
+// A contact point closer than this touches (unit: m); farther ones are speculative.
+constexpr double kTouching = 1e-3;
 
 // Radius of a sphere about `centre` that holds the shape (unit: m).
 double BoundingRadius(const Shape& shape, const Vec3& centre) {
@@ -85,7 +94,9 @@ World::World(const Model& model) : model_(model), collision_(model) {
   }
   const size_t n = model.bodies.size();
   poses_.resize(n);
+  touching_.assign(n, 0);
   query_.margins.resize(n);
+  query_.pairs_per_shape = kPairsPerShape;
   query_.active.resize(n);
   solver_bodies_.resize(n);
   paths_.resize(n);
@@ -147,28 +158,68 @@ double World::KineticEnergy(size_t i) const {
   return 0.5 * info_[i].mass * s.v.squaredNorm() + 0.5 * s.w.dot(AngularMomentum(i));
 }
 
-// The paper's animation step (Figure 2). The guidance phases (sense, target, actuate) come
-// with the actuators; the loader refuses scenes with actuators until then. Contacts are
-// found once per timestep; the physics then runs `substeps` substeps of h = dt / substeps.
+// The paper's animation step (Figure 2). The guidance (sense, target, actuate: Guide) has
+// set this timestep's actuator forces and torques at the end of the previous one. Contacts
+// are found once per timestep; the physics then runs `substeps` substeps of h = dt / substeps,
+// each checked by the guard (CheckHealth); then the guidance of the next timestep.
 void World::Step(const SubstepObserver& observer) {
+  if (!failure_.empty()) return;  // a world that blew up stays where it stopped
   DetectContacts();
+  if (!failure_.empty()) return;
   // The actuator forces and torques of this timestep were set by Guide() at its start.
   for (int k = 0; k < model_.substeps; ++k) {
     if (observer) {
       const State before = state_;
       Substep();
+      if (!CheckHealth()) return;  // the observer never sees a broken state
       observer(before, state_);
     } else {
       Substep();
+      if (!CheckHealth()) return;
     }
   }
   ++state_.step;
   Guide();  // sense, target and actuate for the next timestep
 }
 
+// The guard at the step boundary (MuJoCo's mj_checkPos habit): a non-finite pose or velocity,
+// or a speed past kMaxSpeed / kMaxAngularSpeed, is a simulation that blew up. The failure
+// names the first such body and the time. The broken state is never handed to an observer,
+// and Step() does nothing more.
+bool World::CheckHealth() {
+  for (size_t i = 0; i < state_.bodies.size(); ++i) {
+    const BodyState& b = state_.bodies[i];
+    if (info_[i].is_static || !b.active) continue;
+    const bool finite = b.x.allFinite() && b.q.coeffs().allFinite() && b.v.allFinite() &&
+                        b.w.allFinite();
+    const double speed = finite ? b.v.norm() : 0.0, spin = finite ? b.w.norm() : 0.0;
+    if (finite && speed <= kMaxSpeed && spin <= kMaxAngularSpeed) continue;
+    char when[64];
+    std::snprintf(when, sizeof when, " at t = %.6g s", state_.time);
+    const std::string who = "body '" + model_.bodies[i].name + "'";
+    if (!finite) {
+      failure_ = who + " became non-finite" + when;
+    } else {
+      char what[160];
+      std::snprintf(what, sizeof what, " (%.7g m/s, %.7g rad/s): past the limit of %.0f m/s or "
+                    "%.0f rad/s, the simulation blew up", speed, spin, kMaxSpeed, kMaxAngularSpeed);
+      failure_ = who + " moved too fast" + when + what;
+    }
+    return false;
+  }
+  return true;
+}
+
 // The guidance of the paper's Figure 2, for every active guided body, at the start of a
 // timestep: sense (eqs 8, 9), target (section 3), actuate (eqs 3, 6, 7).
 void World::Guide() {
+  // Bodies that touched another body during the last timestep (see Sense).
+  std::fill(touching_.begin(), touching_.end(), 0);
+  for (const Contact& c : contacts_) {
+    if (c.separation > kTouching) continue;
+    touching_[static_cast<size_t>(c.body_a)] = 1;
+    touching_[static_cast<size_t>(c.body_b)] = 1;
+  }
   for (size_t i = 0; i < state_.guidance.size(); ++i) {
     GuidanceState& g = state_.guidance[i];
     if (!(g.has_translation || g.has_rotation) || !state_.bodies[i].active) continue;
@@ -178,12 +229,18 @@ void World::Guide() {
   }
 }
 
-Vec3 World::GuidedPosition(size_t i) const { return OriginPosition(i); }
-
-// Velocity of the body frame origin: v + w x (origin - centre).
-Vec3 World::GuidedVelocity(size_t i) const {
-  const BodyState& b = state_.bodies[i];
-  return b.v + b.w.cross(OriginPosition(i) - b.x);
+// The guided point: the centre of mass less its offset from the body frame origin, turned
+// by the orientation the body is meant to have (its rotation target, or its orientation in
+// the file when it has no rotation actuator). It is the frame origin whenever the body has
+// that orientation, and it moves exactly with the centre of mass, where the actuator force
+// acts (the paper's eqs 1-3 are about the centre of mass). Guiding the frame origin instead
+// would make a body whose origin is off its centre of mass chase the origin's swing about
+// the centre with its force, and read that swing as an external action: once spinning after
+// a hit, it would never regain its path.
+Vec3 World::GuidedPosition(size_t i) const {
+  const GuidanceState& g = state_.guidance[i];
+  const Quat& reference = g.has_rotation ? g.target_q : model_.bodies[i].rotation;
+  return state_.bodies[i].x - reference * info_[i].com_local;
 }
 
 Mat3 World::WorldInertia(size_t i) const {
@@ -198,17 +255,30 @@ Mat3 World::WorldInertia(size_t i) const {
 // sudden one (a collision, one or two timesteps long) barely enters it, so it still deflects
 // the body, as the paper intends. Without the smoothing, the step after a collision would
 // push back with the whole collision force and cancel the deflection.
+//
+// Resting on a support at the end of its path (settled: the target has stopped at the last
+// key, the body is within a tenth of the basic distance of it and touches another body), the
+// sensor holds what it has learned. A support under a body that has arrived (a table under
+// its last key) reacts to the actuator itself:
+// the estimate of that reaction is the opposite of the actuator's own force, so learning it
+// feeds the force back into itself, and any small pull of the law towards a key the support
+// keeps out of reach (micrometres) winds the force up step after step: the body would slowly
+// "learn" its support and lift its own weight off it (24 N of a 29 N weight after 60 s). The
+// paper's sensor is meant for the actions of the world on a moving body; at the end of the
+// path there is nothing left to follow, so the actuator keeps the compensation it arrived
+// with. A body hovering at its last key touches nothing and goes on learning (gravity, a
+// steady wind); knocked away from the end, or lifted off its support, a body learns again.
 void World::Sense(size_t i) {
   GuidanceState& g = state_.guidance[i];
   if (!g.predicted) return;
   const double dt = model_.timestep;
   const int n = model_.substeps;
   const double beta = dt / (kSensorTime + dt);
-  if (g.has_translation) {
-    const Vec3 raw = EstimateExternalForce(info_[i].mass, GuidedPosition(i), g.predicted_x, dt, n);
+  if (g.has_translation && !g.translation_settled) {
+    const Vec3 raw = EstimateExternalForce(info_[i].mass, state_.bodies[i].x, g.predicted_x, dt, n);
     g.external_force += beta * (raw - g.external_force);
   }
-  if (g.has_rotation) {
+  if (g.has_rotation && !g.rotation_settled) {
     const Vec3 raw =
         EstimateExternalTorque(WorldInertia(i), state_.bodies[i].q, g.predicted_q, dt, n);
     g.external_torque += beta * (raw - g.external_torque);
@@ -216,26 +286,33 @@ void World::Sense(size_t i) {
 }
 
 // Targets (section 3): each moves forward along its path to stay at the basic distance
-// (angle) from the body, and waits while the body is farther.
+// (angle) from the body, and waits while the body is farther. The rotation target comes first:
+// the translation target is measured from the guided point, which depends on it.
 void World::Target(size_t i) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = model_.bodies[i];
-  if (g.has_translation) {
-    const CardinalSpline& path = *paths_[i];
-    const Vec3 x = GuidedPosition(i);
-    g.target_u = AdvanceTranslationTarget(path, g.target_u, x, body.translation->basic_distance).u;
-    g.target = path.Eval(g.target_u);
-    path.Nearest(x, &g.path_dist);
-  }
   if (g.has_rotation) {
     const RotationActuator& ra = *body.rotation_actuator;
+    const QuatSpline& path = *rotation_paths_[i];
     const Quat frame = ra.relative_to_index >= 0
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();
     const Quat& q = state_.bodies[i].q;
-    g.target_ru = AdvanceRotationTarget(*rotation_paths_[i], g.target_ru, frame, q, ra.basic_angle).u;
-    g.target_q = (frame * rotation_paths_[i]->Eval(g.target_ru)).normalized();
+    g.target_ru = AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+    g.target_q = (frame * path.Eval(g.target_ru)).normalized();
     g.rot_err = QuatAngleBetween(q, g.target_q);
+    g.rotation_settled = touching_[i] && !ra.loop && g.target_ru >= path.MaxParam() &&
+                         g.rot_err < kSettledFraction * ra.basic_angle;
+  }
+  if (g.has_translation) {
+    const TranslationActuator& ta = *body.translation;
+    const CardinalSpline& path = *paths_[i];
+    const Vec3 x = GuidedPosition(i);
+    g.target_u = AdvanceTranslationTarget(path, g.target_u, x, ta.basic_distance).u;
+    g.target = path.Eval(g.target_u);
+    path.Nearest(x, &g.path_dist);
+    g.translation_settled = touching_[i] && !ta.loop && g.target_u >= path.MaxParam() &&
+                            (g.target - x).norm() < kSettledFraction * ta.basic_distance;
   }
 }
 
@@ -249,11 +326,12 @@ void World::Actuate(size_t i) {
   const int n = model_.substeps;
   if (g.has_translation) {
     const TranslationActuator& ta = *body.translation;
-    const Vec3 x = GuidedPosition(i), v = GuidedVelocity(i);
-    Vec3 f = TranslationLaw(info_[i].mass, x, v, g.target, ta.alpha, dt, n);
+    const BodyState& b = state_.bodies[i];
+    // The force acts at the centre of mass, and moves the guided point with it (eq 3).
+    Vec3 f = TranslationLaw(info_[i].mass, GuidedPosition(i), b.v, g.target, ta.alpha, dt, n);
     if (ta.compensate) f -= g.external_force;
     g.force = ClampNorm(f, ta.max_force, &g.force_saturated);
-    g.predicted_x = PredictPosition(info_[i].mass, x, v, g.force, dt, n);
+    g.predicted_x = PredictPosition(info_[i].mass, b.x, b.v, g.force, dt, n);
   }
   if (g.has_rotation) {
     const RotationActuator& ra = *body.rotation_actuator;
@@ -285,7 +363,12 @@ void World::DetectContacts() {
                             : (b.v.norm() + b.w.norm() * info_[i].bounding_radius) * dt + drift;
   }
   contacts_.clear();
-  collision_.FindContacts(poses_, query_, &contacts_);
+  if (std::string why = collision_.FindContacts(poses_, query_, &contacts_); !why.empty()) {
+    char when[64];
+    std::snprintf(when, sizeof when, " at t = %.6g s: ", state_.time);
+    failure_ = std::string("collision detection stopped") + when + why;
+    return;
+  }
   LoadSolverBodies();
   solver_.Prepare(contacts_, solver_bodies_, friction_, restitution_);
 }

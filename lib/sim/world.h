@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "collision/collision.h"
@@ -45,11 +46,12 @@ struct GuidanceState {
   // Translation actuator.
   double target_u = 0;           // target parameter on the path (key units; never decreases)
   Vec3 target{0, 0, 0};          // the target point (unit: m)
-  double path_dist = 0;          // distance from the body to the nearest point of the path (m)
+  double path_dist = 0;          // from the guided point to the nearest point of the path (m)
   Vec3 force{0, 0, 0};           // actuator force, after clamping (unit: N)
   bool force_saturated = false;
   Vec3 external_force{0, 0, 0};  // the sensor's estimate being compensated (unit: N)
-  Vec3 predicted_x{0, 0, 0};     // where the force alone would put the body (unit: m)
+  Vec3 predicted_x{0, 0, 0};     // where the force alone would put the centre of mass (m)
+  bool translation_settled = false;  // at rest at the end of the path: the sensor holds
   // Rotation actuator.
   double target_ru = 0;          // rotation target parameter (key units)
   Quat target_q = Quat::Identity();
@@ -58,6 +60,7 @@ struct GuidanceState {
   bool torque_saturated = false;
   Vec3 external_torque{0, 0, 0}; // (unit: N m)
   Quat predicted_q = Quat::Identity();
+  bool rotation_settled = false;
   bool predicted = false;        // a prediction exists (from the second timestep on)
 };
 
@@ -98,16 +101,25 @@ class World {
   double JointAnchorSeparation(size_t j) const;
   double JointHingeAngle(size_t j) const;
 
+  // Empty while the simulation is sound; else why it stopped, e.g. "body 'ball' became
+  // non-finite at t = 1.24 s" (see CheckHealth). Step() does nothing once it is set; the
+  // state is then the broken one, for no further use.
+  const std::string& failure() const { return failure_; }
+  bool failed() const { return !failure_.empty(); }
+  // Bounds past which a body's motion is taken for a blow-up (unit: m/s, rad/s).
+  static constexpr double kMaxSpeed = 1e6;
+  static constexpr double kMaxAngularSpeed = 1e6;
+
   // The contacts found at the start of the last timestep (world points and normals).
   const std::vector<Contact>& contacts() const { return contacts_; }
 
  private:
+  bool CheckHealth();
   void Guide();
   void Sense(size_t i);
   void Target(size_t i);
   void Actuate(size_t i);
   Vec3 GuidedPosition(size_t i) const;
-  Vec3 GuidedVelocity(size_t i) const;
   Mat3 WorldInertia(size_t i) const;
   void DetectContacts();
   void Substep();
@@ -132,6 +144,8 @@ class World {
   std::vector<std::optional<CardinalSpline>> paths_;      // per body, translation actuator
   std::vector<std::optional<QuatSpline>> rotation_paths_;  // per body, rotation actuator
   std::vector<SolverBody> solver_bodies_;
+  std::vector<char> touching_;   // per body: touched another body in the last timestep
+  std::string failure_;          // see failure()
 };
 
 }  // namespace guidesim
