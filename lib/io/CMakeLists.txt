@@ -1,4 +1,4 @@
-add_library(guidesim_io png.cpp mesh.cpp image_diff.cpp frame_writer.cpp video.cpp)
+add_library(guidesim_io png.cpp mesh.cpp mesh_isolation.cpp image_diff.cpp frame_writer.cpp video.cpp)
 # Mesh files through assimp, convex hulls through qhull's reentrant C library (Debian
 # libqhull-dev ships libqhull_r.so, libqhullcpp.so/.a and static variants; the C API is enough).
 target_link_libraries(guidesim_io PUBLIC guidesim_math

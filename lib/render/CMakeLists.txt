@@ -1,6 +1,6 @@
 # Offscreen renderer: OSMesa (llvmpipe), OpenGL 3.3 core. Link only OSMesa (never libGL or
 # OpenGL::GL next to it: that breaks GL silently, deps-probe.md).
-add_library(guidesim_render renderer.cpp overlay.cpp tessellate.cpp)
+add_library(guidesim_render renderer.cpp camera.cpp overlay.cpp tessellate.cpp)
 target_link_libraries(guidesim_render
   PUBLIC guidesim_scene
   PRIVATE PkgConfig::OSMESA Threads::Threads guidesim_warnings)

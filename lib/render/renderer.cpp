@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "render/camera.h"
 #include "render/overlay.h"
 #include "render/shaders.h"
 #include "render/tessellate.h"
@@ -223,7 +224,7 @@ struct OverlayUniforms {
 class OsMesaRenderer final : public Renderer {
  public:
   OsMesaRenderer(const Model& model, const RenderOptions& options)
-      : model_(model), options_(options) {}
+      : model_(model), options_(options), camera_(model) {}
   ~OsMesaRenderer() override;
   OsMesaRenderer(const OsMesaRenderer&) = delete;
   OsMesaRenderer& operator=(const OsMesaRenderer&) = delete;
@@ -231,6 +232,7 @@ class OsMesaRenderer final : public Renderer {
   bool Init(std::string* error);
   bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) override;
   void SetOverlay(const OverlayData& overlay) override;
+  void AdvanceCamera(const std::vector<BodyPose>& poses) override { camera_.Advance(poses); }
 
  private:
   bool MakeCurrent(std::string* error);
@@ -250,6 +252,7 @@ class OsMesaRenderer final : public Renderer {
 
   const Model& model_;
   RenderOptions options_;
+  CameraRig camera_;  // advanced once per frame, by Render or AdvanceCamera
   OSMesaContext context_ = nullptr;
   std::vector<std::uint8_t> context_buffer_;  // OSMesa's own (unused) colour buffer
   std::vector<Part> parts_;
@@ -689,16 +692,13 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   if (!MakeCurrent(error)) return false;
   const int w = options_.width, h = options_.height;
 
-  // Camera.
-  const Camera& camera = model_.camera;
-  Vec3 target = camera.look_at;
-  if (camera.follow_index >= 0 && camera.follow_index < static_cast<int>(poses.size())) {
-    target = poses[camera.follow_index].position;
-  }
-  const double far = kFar + (camera.position - plane_centre_).norm();
+  // Camera: fixed, aimed at a followed body, or moving with it (camera.h).
+  camera_.Advance(poses);
+  const CameraView camera = camera_.View();
+  const double far = kFar + (camera.eye - plane_centre_).norm();
   const Mat4 clip_from_world =
       Perspective(camera.fov, static_cast<double>(w) / h, kNear, far) *
-      LookAt(camera.position, target, camera.up);
+      LookAt(camera.eye, camera.target, camera.up);
 
   // (1) Shadow map.
   Mat4 shadow_from_world = Mat4::Identity();
@@ -720,7 +720,7 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, shadow_texture_);
   SetMatrix(lit_.clip_from_world, clip_from_world);
-  SetVec3(lit_.camera_position, camera.position);
+  SetVec3(lit_.camera_position, camera.eye);
   glUniform1i(lit_.shadow_light, shadows ? shadow_light_ : -1);
   SetMatrix(lit_.shadow_from_world, shadow_from_world);
   glUniform1f(lit_.shadow_normal_offset, static_cast<float>(1.5 * texel));
@@ -728,7 +728,7 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
                                    kShadowMinRadiusTexels, kShadowMaxRadiusTexels);
   glUniform1f(lit_.shadow_kernel_radius, static_cast<float>(kernel / kShadowMapSize));
   // Fog fades the plane squares into the background before their far edge shows.
-  const double edge = plane_half_size_ - (camera.position - plane_centre_).norm();
+  const double edge = plane_half_size_ - (camera.eye - plane_centre_).norm();
   const float fog_start = static_cast<float>(std::max(0.3 * plane_half_size_, 0.35 * edge));
   const float fog_end = static_cast<float>(std::max(0.9 * edge, fog_start + 1.0));
   glBindVertexArray(vao_);
@@ -774,7 +774,7 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   if (overlay_dirty_) UploadOverlay();
   if (overlay_line_count_ > 0 || overlay_sprite_count_ > 0) {
     const double pixels_per_metre = 0.5 * h / std::tan(0.5 * camera.fov);
-    DrawOverlay(clip_from_world, camera.position, pixels_per_metre);
+    DrawOverlay(clip_from_world, camera.eye, pixels_per_metre);
   }
 
   // (4) Resolve and read back (GL rows run bottom-up).

@@ -48,9 +48,16 @@ class Renderer {
                                           std::string* error);
   virtual ~Renderer() = default;
 
-  // Draws the scene with the bodies at `poses` (one per Model::bodies entry) into *out
-  // (options.width x options.height, 8-bit sRGB, rows top to bottom).
+  // Draws the next frame, with the bodies at `poses` (one per Model::bodies entry), into *out
+  // (options.width x options.height, 8-bit sRGB, rows top to bottom). Each call is one frame:
+  // the first is frame 0. A camera that follows a body with smoothing (render/camera.h)
+  // depends on the earlier frames, so every frame that is not drawn must be passed to
+  // AdvanceCamera instead, in order; for any other camera the pixels depend on `poses` only.
   virtual bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) = 0;
+
+  // Moves the camera on by one frame without drawing (a frame before --frames A, or one kept
+  // by --resume), so that the next Render shows what a full render would.
+  virtual void AdvanceCamera(const std::vector<BodyPose>& poses) = 0;
 
   // Sets what the overlays of the following frames show (kept until set again).
   virtual void SetOverlay(const OverlayData& overlay) = 0;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -18,13 +19,18 @@
 #include <sstream>
 #include <system_error>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "io/mesh.h"
+#include "io/mesh_isolation.h"
 #include "scene/yaml_reader.h"
 
 namespace guidesim {
 namespace {
 
-using scene_internal::DidYouMean;
+using scene_internal::DidYouMean;  // prefer r_.DidYouMean: it has a work budget
 using scene_internal::MapView;
 using scene_internal::Range;
 using scene_internal::Reader;
@@ -42,13 +48,62 @@ bool IsValidName(const std::string& s) {
   });
 }
 
+// "%g" of a number, for messages.
+std::string G(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// An angle given in degrees that looks like one written in radians: within 0.25% of a
+// multiple k pi/12 (k = 1..24: 0.2618, 0.5236, 0.7854, ..., 1.5708, ..., 3.1416, ..., 6.2832),
+// and not a whole or half number (30, 2.5 and 5.5 are ordinary degrees). Returns k, or 0.
+int RadianMultiple(double deg) {
+  const double a = std::abs(deg);
+  constexpr double kStep = kPi / 12;
+  if (!(a > 0) || a > 24.5 * kStep) return 0;
+  if (std::abs(2 * a - std::round(2 * a)) < 1e-9) return 0;
+  const double k = std::round(a / kStep);
+  if (k < 1 || k > 24 || std::abs(a - k * kStep) > 0.0025 * k * kStep) return 0;
+  return static_cast<int>(k);
+}
+
+// Volume of a shape (m^3) as lib/sim's mass properties count it: compound children add up,
+// a mesh with collision: hull weighs as its hull. 0 when unknown (e.g. a mesh not read).
+double ShapeVolume(const Shape& s) {
+  const double r = s.radius;
+  switch (s.kind) {
+    case ShapeKind::kSphere: return 4.0 / 3.0 * kPi * r * r * r;
+    case ShapeKind::kBox: return s.size.x() * s.size.y() * s.size.z();
+    case ShapeKind::kCylinder: return kPi * r * r * s.length;
+    case ShapeKind::kCapsule: return kPi * r * r * s.length + 4.0 / 3.0 * kPi * r * r * r;
+    case ShapeKind::kCompound: {
+      double v = 0;
+      for (const ShapeChild& c : s.children) v += ShapeVolume(c.shape);
+      return v;
+    }
+    case ShapeKind::kMesh: {
+      const TriMesh* solid = s.mesh.collision == MeshRef::Collision::kHull && s.mesh.hull
+                                 ? s.mesh.hull.get()
+                                 : s.mesh.triangles.get();
+      return solid ? std::abs(SignedVolume(*solid)) : 0;
+    }
+    case ShapeKind::kPlane: return 0;
+  }
+  return 0;
+}
+
 // Reads one scene document into a Model.
 class SceneReader {
  public:
   SceneReader(Reader& r, Model& model, std::string base_dir)
       : r_(r), m_(model), base_dir_(std::move(base_dir)) {}
+  // Folders searched for relative mesh files after base_dir_ (LoadOptions::asset_dirs).
+  void SetAssetDirs(std::vector<std::string> dirs) { asset_dirs_ = std::move(dirs); }
 
   void Read(const Val& root);
+  // The warnings found (valid input that is probably not what was meant), in file order.
+  std::vector<Diagnostic> TakeWarnings();
 
  private:
   // What a shape may be, given where it is.
@@ -85,6 +140,27 @@ class SceneReader {
   // "a and b are given together; give only one" at the later of the two keys.
   void ErrorTogether(const MapView& map, const MapView::Entry& a, const MapView::Entry& b);
 
+  // Limits (model.h, limits::): typed reads that also refuse values that cannot be simulated.
+  // A length (size, radius, distance) in [kMinLength, kMaxLength] m.
+  bool Length(const Val& v, double& out);
+  // A point or position: a vector whose components are within +-kMaxCoordinate m.
+  bool Point(const Val& v, Vec3& out);
+  // `what` (e.g. "a speed") of magnitude |x| at most `max` `unit`; reports at v otherwise.
+  bool MaxNorm(const Val& v, const Vec3& x, double max, const char* unit, const char* what);
+  // A number in (0, max] `unit`.
+  bool PositiveUpTo(const Val& v, double& out, double max, const char* unit);
+  // The scene name: an identifier of at most kMaxNameLength characters.
+  bool CheckName(const Val& v, const std::string& name, const char* what);
+  // The mass of a dynamic body (given, or density x volume) within [kMinMass, kMaxMass].
+  void CheckMass(const MapView& map, const Body& b);
+  // Frames, timesteps and substeps within their limits (at the end of Read).
+  void CheckCounts();
+
+  // Warnings: `LABEL TEXT` at the value.
+  void Warn(const Val& v, const std::string& text);
+  // Warns when an angle in degrees looks like radians (RadianMultiple).
+  void WarnIfRadians(const Val& v, double deg);
+
   Reader& r_;
   Model& m_;
   std::string base_dir_;
@@ -99,6 +175,10 @@ class SceneReader {
     std::string name;
   };
   std::vector<PendingRelative> pending_relative_;
+  std::vector<Diagnostic> warnings_;
+  // Top-level values the count limits are checked against (set when read without error).
+  std::optional<Val> duration_val_, timestep_val_, substeps_val_, fps_val_;
+  bool counts_ok_ = true;  // false when one of them had an error (no count checks then)
   // Meshes read so far, by resolved file and scale: a file used by many bodies is read, checked
   // and hulled once, and its geometry shared.
   struct CachedMesh {
@@ -110,6 +190,7 @@ class SceneReader {
     std::shared_ptr<const TriMesh> hull;
   };
   std::map<std::pair<std::string, std::array<double, 3>>, CachedMesh> mesh_cache_;
+  std::vector<std::string> asset_dirs_;  // searched after base_dir_ for relative mesh files
 };
 
 void SceneReader::ErrorTogether(const MapView& map, const MapView::Entry& a,
@@ -136,21 +217,50 @@ void SceneReader::Read(const Val& root) {
                        r_.Describe(v->node) + ")");
     }
   }
-  if (auto v = top.Get("name")) r_.String(*v, m_.name);
-  if (auto v = top.Require("duration")) r_.Number(*v, m_.duration, Range::Positive());
-  if (auto v = top.Get("timestep")) r_.Number(*v, m_.timestep, Range::Positive());
+  if (auto v = top.Get("name")) {
+    // Used as the output folder out/NAME: an identifier, never a path.
+    std::string name;
+    if (r_.String(*v, name) && CheckName(*v, name, "a scene name")) m_.name = name;
+  }
+  if (auto v = top.Require("duration")) {
+    m_.duration_loc = v->loc;
+    duration_val_.emplace(*v);
+    counts_ok_ = r_.Number(*v, m_.duration, Range::Positive()) && counts_ok_;
+  } else {
+    counts_ok_ = false;
+  }
+  if (auto v = top.Get("timestep")) {
+    timestep_val_.emplace(*v);
+    counts_ok_ = r_.Number(*v, m_.timestep, Range::Positive()) && counts_ok_;
+  }
   if (auto v = top.Get("substeps")) {
+    substeps_val_.emplace(*v);
     int n = 0;
+    bool ok = false;
     if (r_.Integer(*v, n)) {
-      if (n >= 1) {
+      if (n >= 1 && n <= limits::kMaxSubsteps) {
         m_.substeps = n;
+        ok = true;
+      } else if (n > limits::kMaxSubsteps) {
+        r_.Error(*v, "must be at most " + std::to_string(limits::kMaxSubsteps) +
+                         " substeps per timestep (got " + r_.Describe(v->node) + ")");
       } else {
         r_.Error(*v, "must be an integer >= 1 (got " + r_.Describe(v->node) + ")");
       }
     }
+    counts_ok_ = ok && counts_ok_;
   }
-  if (auto v = top.Get("fps")) r_.Number(*v, m_.fps, Range::Positive());
-  if (auto v = top.Get("gravity")) r_.Vector(*v, m_.gravity);
+  if (auto v = top.Get("fps")) {
+    fps_val_.emplace(*v);
+    counts_ok_ = r_.Number(*v, m_.fps, Range::Positive()) && counts_ok_;
+  }
+  if (auto v = top.Get("gravity")) {
+    Vec3 g;
+    if (r_.Vector(*v, g) && MaxNorm(*v, g, limits::kMaxGravity, "m/s^2", "an acceleration")) {
+      m_.gravity = g;
+    }
+  }
+  CheckCounts();
 
   // Materials before bodies (bodies name them); bodies before camera and joints (they name
   // bodies). Errors are sorted into file order at the end, so the order here is free.
@@ -172,6 +282,142 @@ void SceneReader::Read(const Val& root) {
     m_.lights = {ambient, sun};
   }
   if (auto v = top.Get("joints")) ReadJoints(*v);
+}
+
+std::vector<Diagnostic> SceneReader::TakeWarnings() {
+  std::stable_sort(warnings_.begin(), warnings_.end(),
+                   [](const Diagnostic& a, const Diagnostic& b) {
+                     if (a.loc.line != b.loc.line) return a.loc.line < b.loc.line;
+                     return a.loc.col < b.loc.col;
+                   });
+  return std::move(warnings_);
+}
+
+// ---- limits and warnings ------------------------------------------------------------------
+
+bool SceneReader::Length(const Val& v, double& out) {
+  double x = 0;
+  if (!r_.Number(v, x, Range::Positive())) return false;
+  if (x < limits::kMinLength || x > limits::kMaxLength) {
+    r_.Error(v, "must be between " + G(limits::kMinLength) + " and " + G(limits::kMaxLength) +
+                    " m (got " + r_.Describe(v.node) +
+                    "): lengths outside this range cannot be simulated in double precision");
+    return false;
+  }
+  out = x;
+  return true;
+}
+
+bool SceneReader::Point(const Val& v, Vec3& out) {
+  Vec3 x;
+  if (!r_.Vector(v, x)) return false;
+  bool ok = true;
+  for (size_t i = 0; i < 3; ++i) {
+    if (std::abs(x[static_cast<Eigen::Index>(i)]) > limits::kMaxCoordinate) {
+      const Val c = v.Item(i, v.node[i]);
+      r_.Error(c, "must be within +-" + G(limits::kMaxCoordinate) + " m (got " +
+                      r_.Describe(c.node) +
+                      "): coordinates past this are too coarse to simulate in double precision");
+      ok = false;
+    }
+  }
+  if (ok) out = x;
+  return ok;
+}
+
+bool SceneReader::MaxNorm(const Val& v, const Vec3& x, double max, const char* unit,
+                          const char* what) {
+  const double n = x.stableNorm();  // no overflow to inf for components near 1e300
+  if (n <= max) return true;
+  r_.Error(v, std::string("is ") + what + " of magnitude " + G(n) + " " + unit +
+                  "; the limit is " + G(max) + " " + unit);
+  return false;
+}
+
+bool SceneReader::PositiveUpTo(const Val& v, double& out, double max, const char* unit) {
+  double x = 0;
+  if (!r_.Number(v, x, Range::Positive())) return false;
+  if (x > max) {
+    r_.Error(v, "must be at most " + G(max) + " " + unit + " (got " + r_.Describe(v.node) + ")");
+    return false;
+  }
+  out = x;
+  return true;
+}
+
+bool SceneReader::CheckName(const Val& v, const std::string& name, const char* what) {
+  if (!IsValidName(name)) {
+    r_.Error(v, std::string("must be ") + what + " of only letters, digits, _ and - (got " +
+                    r_.Describe(v.node) + ")");
+    return false;
+  }
+  if (name.size() > static_cast<size_t>(limits::kMaxNameLength)) {
+    r_.Error(v, "must be at most " + std::to_string(limits::kMaxNameLength) +
+                    " characters long (got " + std::to_string(name.size()) + ")");
+    return false;
+  }
+  return true;
+}
+
+void SceneReader::CheckMass(const MapView& map, const Body& b) {
+  const double volume = ShapeVolume(b.shape);
+  if (b.mass || !(volume > 0)) return;  // a given mass is range-checked where it is read
+  const double mass = b.density * volume;
+  if (mass >= limits::kMinMass && mass <= limits::kMaxMass) return;
+  const MapView::Entry* density = map.Find("density");
+  const MapView::Entry* shape = map.Find("shape");
+  const std::string text =
+      "the mass from density " + G(b.density) + " kg/m^3 and the shape's volume " + G(volume) +
+      " m^3 is " + G(mass) + " kg, outside the limits " + G(limits::kMinMass) + " .. " +
+      G(limits::kMaxMass) + " kg; give a density or a mass in range";
+  r_.ErrorInItem(map.self(), density ? density->key_loc : shape->key_loc, text);
+}
+
+void SceneReader::CheckCounts() {
+  if (!counts_ok_) return;
+  const Val& at = *duration_val_;
+  const double frames = std::floor(m_.duration * m_.fps + 1e-9) + 1;
+  if (frames > static_cast<double>(limits::kMaxFrames)) {
+    r_.Error(at, "gives " + FormatCount(frames) + " frames (duration " + G(m_.duration) +
+                     " s at " + G(m_.fps) + " fps); the limit is " +
+                     FormatCount(limits::kMaxFrames) + " frames");
+  }
+  if (m_.timestep > m_.duration) {
+    if (timestep_val_) {
+      r_.Error(*timestep_val_, "must not be longer than duration (got timestep " +
+                                   G(m_.timestep) + " s, duration " + G(m_.duration) + " s)");
+    } else {
+      r_.Error(at, "must not be shorter than the default timestep " + G(m_.timestep) +
+                       " s (got " + G(m_.duration) + " s); set timestep");
+    }
+    return;
+  }
+  const double steps = std::ceil(m_.duration / m_.timestep - 1e-9);
+  if (steps > static_cast<double>(limits::kMaxTimesteps)) {
+    r_.Error(at, "gives " + FormatCount(steps) + " timesteps (duration " + G(m_.duration) +
+                     " s / timestep " + G(m_.timestep) + " s); the limit is " +
+                     FormatCount(limits::kMaxTimesteps) + " timesteps");
+    return;
+  }
+  const double substeps = steps * m_.substeps;
+  if (substeps > static_cast<double>(limits::kMaxSubstepsTotal)) {
+    r_.Error(at, "gives " + FormatCount(substeps) + " physics substeps (" + FormatCount(steps) +
+                     " timesteps x " + std::to_string(m_.substeps) + " substeps); the limit is " +
+                     FormatCount(limits::kMaxSubstepsTotal) + " substeps");
+  }
+}
+
+void SceneReader::Warn(const Val& v, const std::string& text) {
+  const std::string label = v.Label();
+  warnings_.push_back(Diagnostic{v.loc, label.empty() ? text : label + " " + text});
+}
+
+void SceneReader::WarnIfRadians(const Val& v, double deg) {
+  const int k = RadianMultiple(deg);
+  if (k == 0) return;
+  Warn(v, "is " + r_.Describe(v.node) + " degrees, which looks like an angle in radians (" +
+              r_.Describe(v.node) + " rad = " + std::string(deg < 0 ? "-" : "") +
+              std::to_string(15 * k) + " degrees); angles in scene files are in degrees");
 }
 
 // ---- render, camera, lights --------------------------------------------------------------
@@ -240,13 +486,53 @@ void SceneReader::ReadCamera(const Val& v) {
   MapView map(r_, v, {"position", "look_at", "follow", "up", "fov"});
   if (!map.ok()) return;
   Camera& cam = m_.camera;
-  if (auto x = map.Get("position")) r_.Vector(*x, cam.position);
+  const MapView::Entry* position = map.Find("position");
+  bool position_ok = true;
+  if (position) position_ok = Point(position->value, cam.position);
   const MapView::Entry* look = map.Find("look_at");
   const MapView::Entry* follow = map.Find("follow");
   bool look_ok = true;
   if (look && follow) ErrorTogether(map, *look, *follow);
-  if (look) look_ok = r_.Vector(look->value, cam.look_at);
-  if (follow && r_.String(follow->value, cam.follow)) {
+  if (look) look_ok = Point(look->value, cam.look_at);
+  // A moving follow camera: where it starts, and the value that set it (for messages).
+  std::optional<Val> offset_at;
+  bool offset_ok = false;
+  if (follow && follow->value.node.IsMap()) {
+    // follow: {body, offset, smoothing}: the camera moves with the body.
+    MapView fm(r_, follow->value, {"body", "offset", "smoothing"});
+    if (fm.ok()) {
+      cam.follow_moves = true;
+      if (auto b = fm.Require("body"); b && r_.String(*b, cam.follow)) {
+        cam.follow_index = ResolveBody(*b, cam.follow);
+      }
+      if (const MapView::Entry* o = fm.Find("offset")) {
+        if (position) {
+          r_.ErrorInItem(map.self(), o->key_loc,
+                         "camera.follow.offset and camera.position are given together; give "
+                         "only one (the camera starts at the body's position + offset)");
+        } else if (Point(o->value, cam.follow_offset)) {
+          offset_at.emplace(o->value);
+          offset_ok = true;
+        }
+      } else if (cam.follow_index >= 0 && position_ok) {
+        // Default: the file's camera position, kept relative to the body.
+        cam.follow_offset =
+            cam.position - m_.bodies[static_cast<size_t>(cam.follow_index)].position;
+        offset_at.emplace(position ? position->value : follow->value);
+        offset_ok = true;
+      }
+      if (auto s = fm.Get("smoothing")) {
+        r_.Number(*s, cam.follow_smoothing, Range::NonNegative());
+      }
+      if (offset_ok && cam.follow_offset.norm() < 1e-9) {
+        offset_ok = false;
+        r_.Error(*offset_at, fm.Find("offset")
+                                 ? "must not be zero: the camera would sit at the body's origin"
+                                 : "is the followed body's initial position: the camera would "
+                                   "sit at its origin; move it or give follow.offset");
+      }
+    }
+  } else if (follow && r_.String(follow->value, cam.follow)) {
     cam.follow_index = ResolveBody(follow->value, cam.follow);
   }
   bool up_ok = true;
@@ -254,10 +540,25 @@ void SceneReader::ReadCamera(const Val& v) {
   if (up_val) up_ok = r_.Direction(*up_val, cam.up);
   if (auto x = map.Get("fov")) {
     double deg = 0;
-    if (r_.Number(*x, deg, Range::Interval(0, 180, true, true))) cam.fov = DegToRad(deg);
+    if (r_.Number(*x, deg, Range::Interval(0, 180, true, true))) {
+      cam.fov = DegToRad(deg);
+      if (deg < 5) {
+        Warn(*x, "is " + r_.Describe(x->node) +
+                     " degrees, which looks like an angle in radians (" + r_.Describe(x->node) +
+                     " rad = " + G(std::round(RadToDeg(deg) * 10) / 10) +
+                     " degrees); fov is in degrees");
+      }
+    }
+  }
+  // A moving camera starts looking along -offset.
+  if (offset_ok && up_ok &&
+      cam.up.normalized().cross(cam.follow_offset.normalized()).norm() < 1e-6) {
+    r_.Error(up_val ? *up_val : *offset_at,
+             up_val ? "must not be parallel to the view direction (-camera.follow.offset)"
+                    : "gives a view direction parallel to camera.up [0, 1, 0]; set camera.up");
   }
   // The view direction is known here only for look_at (a followed body moves).
-  if (!follow && look_ok && up_ok) {
+  if (!follow && look_ok && up_ok && position_ok) {
     const Vec3 dir = cam.look_at - cam.position;
     if (dir.norm() < 1e-12) {
       const Val& at = look ? look->value : map.self();
@@ -307,7 +608,7 @@ void SceneReader::ReadLight(const Val& v) {
   if (auto x = map.Get("intensity")) r_.Number(*x, light.intensity, Range::NonNegative());
   light.direction = kDefaultLightDirection.normalized();
   if (auto x = map.Get("direction"); x && allowed("direction")) r_.Direction(*x, light.direction);
-  if (auto x = map.Get("position"); x && allowed("position")) r_.Vector(*x, light.position);
+  if (auto x = map.Get("position"); x && allowed("position")) Point(*x, light.position);
   if (auto x = map.Get("shadows"); x && allowed("shadows")) r_.Bool(*x, light.shadows);
   if (light.type != LightType::kDirectional) light.shadows = false;
   m_.lights.push_back(light);
@@ -326,7 +627,7 @@ bool SceneReader::ReadMaterialFields(const Val& v, Material& mat) {
     if (checker.ok()) {
       mat.checker = true;
       if (auto c = checker.Get("color")) r_.ColorValue(*c, mat.checker_color);
-      if (auto s = checker.Get("size")) r_.Number(*s, mat.checker_size, Range::Positive());
+      if (auto s = checker.Get("size")) Length(*s, mat.checker_size);
     }
   }
   return true;
@@ -350,6 +651,11 @@ void SceneReader::ReadMaterials(const Val& v) {
 void SceneReader::ReadBodies(const Val& v) {
   auto items = r_.List(v);
   if (!items) return;
+  if (items->size() > static_cast<size_t>(limits::kMaxBodies)) {
+    r_.Error(v, "has " + std::to_string(items->size()) + " bodies; the limit is " +
+                    std::to_string(limits::kMaxBodies) + " bodies");
+    return;
+  }
   // Names first, so that messages can say `body 'ball'` and references may point forward.
   std::vector<std::string> prefixes(items->size());
   for (size_t i = 0; i < items->size(); ++i) {
@@ -359,6 +665,7 @@ void SceneReader::ReadBodies(const Val& v) {
     for (const auto& kv : n) {
       if (kv.first.IsScalar() && kv.first.Scalar() == "name") {
         if (kv.second.IsScalar() && IsValidName(kv.second.Scalar()) &&
+            kv.second.Scalar().size() <= static_cast<size_t>(limits::kMaxNameLength) &&
             !body_index_.count(kv.second.Scalar())) {
           body_index_[kv.second.Scalar()] = i;
           body_names_.push_back(kv.second.Scalar());
@@ -395,7 +702,7 @@ void SceneReader::ReadBodies(const Val& v) {
 int SceneReader::ResolveBody(const Val& v, const std::string& name) {
   auto it = body_index_.find(name);
   if (it != body_index_.end()) return static_cast<int>(it->second);
-  r_.Error(v, "names an unknown body '" + name + "'" + DidYouMean(name, body_names_));
+  r_.Error(v, "names an unknown body '" + name + "'" + r_.DidYouMean(name, body_names_));
   return -1;
 }
 
@@ -413,6 +720,8 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
     if (r_.String(*x, b.name)) {
       if (!IsValidName(b.name)) {
         r_.Error(*x, "must use only letters, digits, _ and - (got " + r_.Describe(x->node) + ")");
+      } else if (b.name.size() > static_cast<size_t>(limits::kMaxNameLength)) {
+        CheckName(*x, b.name, "a body name");
       } else if (auto it = body_index_.find(b.name); it != body_index_.end() && it->second != index) {
         r_.Error(*x, "'" + b.name + "' is already used by another body (first at line " +
                          std::to_string(m_.bodies[it->second].loc.line) + ")");
@@ -437,7 +746,8 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
     return false;
   };
 
-  if (auto x = map.Require("shape")) ReadShape(*x, ctx, b.shape);
+  bool shape_ok = false;
+  if (auto x = map.Require("shape")) shape_ok = ReadShape(*x, ctx, b.shape);
   const bool is_plane = b.shape.kind == ShapeKind::kPlane;
 
   // Mass properties: density or mass, dynamic bodies only.
@@ -446,10 +756,25 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
   const bool density_refused = refuse_on_static("density");
   const bool mass_refused = refuse_on_static("mass");
   if (density && mass && !density_refused && !mass_refused) ErrorTogether(map, *density, *mass);
-  if (density && !density_refused) r_.Number(density->value, b.density, Range::Positive());
+  bool mass_ok = !(density && mass);
+  if (density && !density_refused) {
+    mass_ok = r_.Number(density->value, b.density, Range::Positive()) && mass_ok;
+  }
   if (mass && !mass_refused) {
     double kg = 0;
-    if (r_.Number(mass->value, kg, Range::Positive())) b.mass = kg;
+    mass_ok = r_.Number(mass->value, kg, Range::Positive()) && mass_ok;
+    if (mass_ok && (kg < limits::kMinMass || kg > limits::kMaxMass)) {
+      r_.Error(mass->value, "must be between " + G(limits::kMinMass) + " and " +
+                                G(limits::kMaxMass) + " kg (got " +
+                                r_.Describe(mass->value.node) +
+                                "): masses outside this range cannot be simulated");
+      mass_ok = false;
+    }
+    if (mass_ok) b.mass = kg;
+  }
+  if (shape_ok && mass_ok && ctx.type_known && !b.is_static && !density_refused &&
+      !mass_refused) {
+    CheckMass(map, b);
   }
 
   for (const char* key : {"position", "rotation"}) {
@@ -461,13 +786,21 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
                          "world coordinates by its normal and offset)");
     }
   }
-  if (auto x = map.Get("position"); x && !is_plane) r_.Vector(*x, b.position);
+  if (auto x = map.Get("position"); x && !is_plane) Point(*x, b.position);
   if (auto x = map.Get("rotation"); x && !is_plane) ReadRotation(*x, b.rotation);
 
-  if (auto x = map.Get("velocity"); x && !refuse_on_static("velocity")) r_.Vector(*x, b.velocity);
+  if (auto x = map.Get("velocity"); x && !refuse_on_static("velocity")) {
+    Vec3 vel;
+    if (r_.Vector(*x, vel) && MaxNorm(*x, vel, limits::kMaxSpeed, "m/s", "a speed")) {
+      b.velocity = vel;
+    }
+  }
   if (auto x = map.Get("angular_velocity"); x && !refuse_on_static("angular_velocity")) {
     Vec3 deg_per_s;
-    if (r_.Vector(*x, deg_per_s)) b.angular_velocity = deg_per_s * (kPi / 180.0);
+    if (r_.Vector(*x, deg_per_s) &&
+        MaxNorm(*x, deg_per_s, limits::kMaxAngularSpeed, "degrees/s", "an angular speed")) {
+      b.angular_velocity = deg_per_s * (kPi / 180.0);
+    }
   }
   if (auto x = map.Get("friction")) r_.Number(*x, b.friction, Range::NonNegative());
   if (auto x = map.Get("restitution")) r_.Number(*x, b.restitution, Range::Closed(0, 1));
@@ -493,7 +826,7 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
           b.material = static_cast<int>(it->second);
         } else {
           r_.Error(*x, "names an unknown material '" + name + "'" +
-                           DidYouMean(name, material_names_) +
+                           r_.DidYouMean(name, material_names_) +
                            (material_names_.empty() ? "; define it under materials" : ""));
         }
       }
@@ -541,7 +874,7 @@ bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
   bool ok = true;
   auto dimension = [&](MapView& dims, const char* key, double& out_value) {
     if (auto x = dims.Require(key)) {
-      ok = r_.Number(*x, out_value, Range::Positive()) && ok;
+      ok = Length(*x, out_value) && ok;
     } else {
       ok = false;
     }
@@ -557,7 +890,16 @@ bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
     if (!dims.ok()) return false;
     const Range positive = Range::Positive();
     if (auto x = dims.Require("size")) {
-      ok = r_.Vector(*x, s.size, &positive) && ok;
+      Vec3 size;
+      bool size_ok = r_.Vector(*x, size, &positive);
+      if (size_ok) {
+        for (size_t i = 0; i < 3; ++i) {
+          double edge = 0;
+          size_ok = Length(x->Item(i, x->node[i]), edge) && size_ok;
+        }
+      }
+      if (size_ok) s.size = size;
+      ok = size_ok && ok;
     } else {
       ok = false;
     }
@@ -582,7 +924,18 @@ bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
     MapView dims(r_, fv, {"normal", "offset"});
     if (!dims.ok()) return false;
     if (auto x = dims.Get("normal")) ok = r_.Direction(*x, s.normal) && ok;
-    if (auto x = dims.Get("offset")) ok = r_.Number(*x, s.offset) && ok;
+    if (auto x = dims.Get("offset")) {
+      double d = 0;
+      bool offset_ok = r_.Number(*x, d);
+      if (offset_ok && std::abs(d) > limits::kMaxCoordinate) {
+        r_.Error(*x, "must be within +-" + G(limits::kMaxCoordinate) + " m (got " +
+                         r_.Describe(x->node) +
+                         "): coordinates past this are too coarse to simulate in double precision");
+        offset_ok = false;
+      }
+      if (offset_ok) s.offset = d;
+      ok = offset_ok && ok;
+    }
   } else if (form.key == "mesh") {
     s.kind = ShapeKind::kMesh;
     ok = ReadMesh(fv, form.key_loc, /*allow_collision=*/true, ctx, s.mesh) && ok;
@@ -613,7 +966,7 @@ bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
       } else {
         ok = false;
       }
-      if (auto x = child.Get("position")) ok = r_.Vector(*x, sc.position) && ok;
+      if (auto x = child.Get("position")) ok = Point(*x, sc.position) && ok;
       if (auto x = child.Get("rotation")) ok = ReadRotation(*x, sc.rotation) && ok;
       s.children.push_back(std::move(sc));
     }
@@ -633,17 +986,36 @@ bool SceneReader::ReadMesh(const Val& v, const FileLoc& mesh_loc, bool allow_col
   std::string file;
   if (auto x = map.Require("file")) {
     if (r_.String(*x, file, "a file path")) {
-      fs::path p(file);
-      if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
-      p = p.lexically_normal();
-      std::error_code ec;
-      if (!fs::is_regular_file(p, ec)) {
-        r_.Error(*x, "names a file that does not exist: '" + file + "' (looked for " +
-                         fs::absolute(p, ec).lexically_normal().string() + ")");
-        ok = false;
+      // An absolute path as it is; a relative one in the scene's folder, then in each asset
+      // folder in order. The first that exists is taken (if it is a directory or a FIFO,
+      // ReadMeshFile says so); none: the error lists every place looked in, in order.
+      std::vector<fs::path> candidates;
+      const fs::path given(file);
+      if (given.is_absolute()) {
+        candidates.push_back(given.lexically_normal());
       } else {
-        out.file = p.string();
-        file_ok = true;
+        candidates.push_back((base_dir_.empty() ? given : fs::path(base_dir_) / given)
+                                 .lexically_normal());
+        for (const std::string& dir : asset_dirs_) {
+          candidates.push_back((fs::path(dir) / given).lexically_normal());
+        }
+      }
+      std::error_code ec;
+      for (const fs::path& c : candidates) {
+        if (!file.empty() && fs::exists(c, ec)) {
+          out.file = c.string();
+          file_ok = true;
+          break;
+        }
+      }
+      if (!file_ok) {
+        std::string looked;
+        for (const fs::path& c : candidates) {
+          looked += (looked.empty() ? "" : ", ") + fs::absolute(c, ec).lexically_normal().string();
+        }
+        r_.Error(*x, "names a file that does not exist: '" + file + "' (looked for " + looked +
+                         ")");
+        ok = false;
       }
     } else {
       ok = false;
@@ -692,7 +1064,9 @@ bool SceneReader::LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc,
   CachedMesh& cached = it->second;
   if (is_new) {
     auto mesh = std::make_shared<TriMesh>();
-    cached.error = ReadMeshFile(out.file, out.scale, mesh.get());
+    // In a child process: what assimp does on a damaged file (abort, loop, allocate
+    // gigabytes) becomes an error about the file (io/mesh_isolation.h).
+    cached.error = ReadMeshFileIsolated(out.file, out.scale, mesh.get());
     if (cached.error.empty()) {
       cached.topology = CheckTopology(*mesh);
       if (cached.topology.closed() && SignedVolume(*mesh) < 0) FlipTriangles(mesh.get());
@@ -794,6 +1168,7 @@ bool SceneReader::ReadRotation(const Val& v, Quat& out) {
   const bool axis_ok = r_.Direction(*axis_val, a);
   const bool angle_ok = r_.Number(*angle_val, deg);
   if (!axis_ok || !angle_ok) return false;
+  WarnIfRadians(*angle_val, deg);
   out = Quat(Eigen::AngleAxisd(DegToRad(deg), a));
   return true;
 }
@@ -826,9 +1201,9 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
     if (t.ok()) {
       TranslationActuator a;
       a.loc = e->key_loc;
-      if (auto x = t.Require("max_force")) r_.Number(*x, a.max_force, Range::Positive());
+      if (auto x = t.Require("max_force")) PositiveUpTo(*x, a.max_force, limits::kMaxForce, "N");
       if (auto x = t.Get("alpha")) r_.Number(*x, a.alpha, alpha_range);
-      if (auto x = t.Require("basic_distance")) r_.Number(*x, a.basic_distance, Range::Positive());
+      if (auto x = t.Require("basic_distance")) Length(*x, a.basic_distance);
       if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
       if (auto x = t.Get("tension")) r_.Number(*x, a.tension, Range::Interval(0, 1, false, true));
       if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
@@ -839,7 +1214,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
           }
           for (const Val& item : *items) {
             Vec3 p;
-            if (r_.Vector(item, p)) a.keys.push_back(p);
+            if (Point(item, p)) a.keys.push_back(p);
           }
         }
       }
@@ -852,11 +1227,16 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
     if (t.ok()) {
       RotationActuator a;
       a.loc = e->key_loc;
-      if (auto x = t.Require("max_torque")) r_.Number(*x, a.max_torque, Range::Positive());
+      if (auto x = t.Require("max_torque")) {
+        PositiveUpTo(*x, a.max_torque, limits::kMaxTorque, "N m");
+      }
       if (auto x = t.Get("alpha")) r_.Number(*x, a.alpha, alpha_range);
       if (auto x = t.Require("basic_angle")) {
         double deg = 0;
-        if (r_.Number(*x, deg, Range::Positive())) a.basic_angle = DegToRad(deg);
+        if (r_.Number(*x, deg, Range::Positive())) {
+          a.basic_angle = DegToRad(deg);
+          WarnIfRadians(*x, deg);
+        }
       }
       if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
       if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
@@ -937,7 +1317,7 @@ void SceneReader::ReadJoint(const Val& v) {
   const bool needs_anchor = type >= 0 && j.type != JointType::kFixed;
   if (auto x = needs_anchor ? map.Require("anchor") : map.Get("anchor")) {
     Vec3 a;
-    if (r_.Vector(*x, a)) j.anchor = a;
+    if (Point(*x, a)) j.anchor = a;
   }
   if (type >= 0 && j.type == JointType::kHinge) {
     if (auto x = map.Require("axis")) {
@@ -958,6 +1338,8 @@ void SceneReader::ReadJoint(const Val& v) {
       double lim[2] = {0, 0};
       const bool lo_ok = r_.Number(x.Item(0, n[0]), lim[0]);
       const bool hi_ok = r_.Number(x.Item(1, n[1]), lim[1]);
+      if (lo_ok) WarnIfRadians(x.Item(0, n[0]), lim[0]);
+      if (hi_ok) WarnIfRadians(x.Item(1, n[1]), lim[1]);
       if (lo_ok && hi_ok) {
         if (lim[0] > lim[1]) {
           r_.Error(x, "must have lo <= hi (got [" + n[0].Scalar() + ", " + n[1].Scalar() + "])");
@@ -970,6 +1352,7 @@ void SceneReader::ReadJoint(const Val& v) {
   if (only_for("cone", JointType::kBall)) {
     double deg = 0;
     if (r_.Number(map.Find("cone")->value, deg, Range::Interval(0, 180, true, false))) {
+      WarnIfRadians(map.Find("cone")->value, deg);
       j.cone = DegToRad(deg);
     }
   }
@@ -978,8 +1361,17 @@ void SceneReader::ReadJoint(const Val& v) {
 
 // ---- entry points -----------------------------------------------------------------------
 
+// The scene name when the file gives none: the file name without its extension, made an
+// identifier (every character other than letters, digits, _ and - becomes _; at most
+// limits::kMaxNameLength characters), "scene" when that leaves nothing.
 std::string DefaultName(const std::string& file) {
   std::string stem = fs::path(file).stem().string();
+  for (char& c : stem) {
+    if (!IsValidName(std::string(1, c))) c = '_';
+  }
+  if (stem.size() > static_cast<size_t>(limits::kMaxNameLength)) {
+    stem.resize(static_cast<size_t>(limits::kMaxNameLength));
+  }
   return stem.empty() ? std::string("scene") : stem;
 }
 
@@ -987,30 +1379,26 @@ LoadResult LoadFromText(const std::string& text, const std::string& file_name,
                         const std::string& base_dir, const LoadOptions& options) {
   LoadResult result;
   Reader r(file_name, text);
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    result.diagnostics.Error(r.Loc(e.mark), "syntax error: " + e.msg);
+  if (static_cast<long long>(text.size()) > scene_internal::kMaxSceneBytes) {
+    result.diagnostics.Error(FileLoc{file_name, 0, 0},
+                             "the scene is larger than the limit of " +
+                                 std::to_string(scene_internal::kMaxSceneBytes / (1024 * 1024)) +
+                                 " MiB (" + std::to_string(scene_internal::kMaxSceneBytes) +
+                                 " bytes): it has " + std::to_string(text.size()) + " bytes");
     return result;
   }
-  if (docs.empty() || (docs.size() == 1 && docs[0].IsNull())) {
-    result.diagnostics.Error(FileLoc{file_name, 0, 0},
+  scene_internal::ParsedText parsed = scene_internal::ParseYaml(text, file_name);
+  if (parsed.error) {
+    result.diagnostics.Error(parsed.error->loc, std::move(parsed.error->message));
+    return result;
+  }
+  if (parsed.empty) {
+    result.diagnostics.Error(FileLoc{file_name, 1, 1},
                              "the scene file is empty (it needs at least guidesim: 1 and "
                              "duration)");
     return result;
   }
-  if (docs.size() > 1) {
-    result.diagnostics.Error(r.Loc(docs[1]),
-                             "the scene file must hold one YAML document (found " +
-                                 std::to_string(docs.size()) + ", separated by ---)");
-    return result;
-  }
-  const YAML::Node& root = docs[0];
-  if (auto mark = scene_internal::FindUnterminatedQuote(root, text)) {
-    result.diagnostics.Error(r.Loc(*mark), "syntax error: unterminated quoted string");
-    return result;
-  }
+  const YAML::Node& root = parsed.root;
 
   Model model;
   model.file = file_name;
@@ -1021,7 +1409,9 @@ LoadResult LoadFromText(const std::string& text, const std::string& file_name,
                                 r.Describe(root) + ")");
   } else {
     SceneReader reader(r, model, base_dir);
+    reader.SetAssetDirs(options.asset_dirs);
     reader.Read(root_val);
+    for (auto& w : reader.TakeWarnings()) result.diagnostics.Warning(w.loc, std::move(w.message));
   }
   for (auto& d : r.TakeSorted()) result.diagnostics.Error(d.loc, std::move(d.message));
   if (result.diagnostics.HasErrors()) return result;
@@ -1037,30 +1427,83 @@ LoadResult LoadFromText(const std::string& text, const std::string& file_name,
 }  // namespace
 
 LoadResult LoadScene(const std::string& path, const LoadOptions& options) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    LoadResult result;
-    result.diagnostics.Error(FileLoc{path, 0, 0}, "cannot read the scene file: it is a directory");
+  LoadResult result;
+  const auto fail = [&](const std::string& why) {
+    result.diagnostics.Error(FileLoc{path, 0, 0}, "cannot read the scene file: " + why);
     return result;
+  };
+  // Only a regular file of bounded size: a directory, a FIFO (which would block) or a device
+  // such as /dev/zero (which never ends) is refused before reading. O_NONBLOCK keeps open()
+  // itself from waiting for a FIFO's writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == ENOENT || err == ENOTDIR) return fail("no such file");
+    if (err == EACCES) return fail("permission denied");
+    return fail(std::generic_category().message(err));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    LoadResult result;
-    const bool exists = fs::exists(path, ec);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return fail(std::generic_category().message(errno));
+  if (S_ISDIR(st.st_mode)) return fail("it is a directory");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISFIFO(st.st_mode)   ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "a special file";
+    return fail(std::string("it is ") + kind + ", not a regular file");
+  }
+  const long long limit = scene_internal::kMaxSceneBytes;
+  const std::string too_large = "the scene file is larger than the limit of " +
+                                std::to_string(limit / (1024 * 1024)) + " MiB (" +
+                                std::to_string(limit) + " bytes)";
+  if (st.st_size > limit) {
     result.diagnostics.Error(FileLoc{path, 0, 0},
-                             exists ? "cannot read the scene file (permission denied?)"
-                                    : "cannot read the scene file: no such file");
+                             too_large + ": it has " + std::to_string(st.st_size) + " bytes");
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Back to blocking reads; read at most limit + 1 bytes (the file may be growing).
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  std::string text;
+  text.reserve(static_cast<size_t>(st.st_size));
+  std::vector<char> chunk(64 * 1024);
+  while (static_cast<long long>(text.size()) <= limit) {
+    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail(std::generic_category().message(errno));
+    }
+    if (n == 0) break;
+    text.append(chunk.data(), static_cast<size_t>(n));
+  }
+  if (static_cast<long long>(text.size()) > limit) {
+    result.diagnostics.Error(FileLoc{path, 0, 0}, too_large);
+    return result;
+  }
   const std::string base_dir = fs::path(path).parent_path().string();
-  return LoadFromText(text.str(), path, base_dir, options);
+  return LoadFromText(text, path, base_dir, options);
 }
 
 LoadResult LoadSceneFromString(const std::string& text, const std::string& file_name,
                                const std::string& base_dir, const LoadOptions& options) {
   return LoadFromText(text, file_name, base_dir, options);
+}
+
+std::vector<std::string> AssetPathFolders(const std::string& colon_separated) {
+  std::vector<std::string> folders;
+  size_t start = 0;
+  while (start <= colon_separated.size()) {
+    size_t end = colon_separated.find(':', start);
+    if (end == std::string::npos) end = colon_separated.size();
+    if (end > start) folders.push_back(colon_separated.substr(start, end - start));
+    start = end + 1;
+  }
+  return folders;
 }
 
 void CheckSupported(const Model& model, Diagnostics& diagnostics) {

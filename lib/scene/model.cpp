@@ -1,12 +1,41 @@
 #include "scene/model.h"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdio>
 
 namespace guidesim {
+namespace {
+
+// A non-negative count computed in double, saturated into the range of `max`.
+std::int64_t Saturate(double count, std::int64_t max) {
+  if (!(count > 0)) return 0;  // also NaN
+  if (count >= static_cast<double>(max)) return max;
+  return static_cast<std::int64_t>(count);
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::int64_t Model::FrameCount64() const {
+  // The small epsilon keeps e.g. 0.7 s * 30 fps at 21, not 20.999...
+  const double frames = std::floor(duration * fps + 1e-9) + 1;
+  return std::max<std::int64_t>(1, Saturate(frames, INT64_MAX));
+}
 
 int Model::FrameCount() const {
-  // The small epsilon keeps e.g. 0.7 s * 30 fps at 21, not 20.999...
-  return static_cast<int>(std::floor(duration * fps + 1e-9)) + 1;
+  return static_cast<int>(std::min<std::int64_t>(FrameCount64(), INT_MAX));
+}
+
+std::int64_t Model::StepCount() const {
+  if (!(timestep > 0)) return 0;
+  return Saturate(std::ceil(duration / timestep - 1e-9), INT64_MAX);
 }
 
 int Model::FindBody(const std::string& body_name) const {
@@ -14,6 +43,30 @@ int Model::FindBody(const std::string& body_name) const {
     if (bodies[i].name == body_name) return static_cast<int>(i);
   }
   return -1;
+}
+
+std::string FormatCount(double count) {
+  char buf[64];
+  if (std::abs(count) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", count);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.3g", count);
+  }
+  return buf;
+}
+
+std::optional<Diagnostic> CheckCsvRows(const Model& model) {
+  // In double: (steps + 1) x bodies may overflow int64 for a model built in code.
+  const double steps = model.timestep > 0 ? std::ceil(model.duration / model.timestep - 1e-9) : 0;
+  const double rows = (std::max(steps, 0.0) + 1) * static_cast<double>(model.bodies.size());
+  if (rows <= static_cast<double>(limits::kMaxCsvRows)) return std::nullopt;
+  return Diagnostic{model.duration_loc,
+                    "duration " + Num(model.duration) + " s at timestep " + Num(model.timestep) +
+                        " s gives " + FormatCount(rows) + " telemetry rows (" +
+                        FormatCount(std::max(steps, 0.0) + 1) + " times x " +
+                        std::to_string(model.bodies.size()) +
+                        " bodies); --csv is limited to " + FormatCount(limits::kMaxCsvRows) +
+                        " rows (shorten the duration or lengthen the timestep)"};
 }
 
 }  // namespace guidesim

@@ -3,6 +3,7 @@
 // once loaded; everything that changes during a run lives in sim::State (MuJoCo's
 // mjModel / mjData split). Units are SI; angles are stored in radians (the file has degrees).
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,30 @@
 #include "math/types.h"
 
 namespace guidesim {
+
+// Limits of what a scene may ask for (docs/scene-format.md, "Limits"). Past them the scene is
+// refused at the value's line with the limit and the number found: counts that would run for
+// days or overflow, and values that cannot be simulated in double precision (1e300 sizes
+// overflow the inertia, 1e-300 ones make a massless body that ignores gravity).
+namespace limits {
+inline constexpr int kMaxNameLength = 64;                 // scene and body names (characters)
+inline constexpr std::int64_t kMaxFrames = 1'000'000;     // floor(duration * fps) + 1
+inline constexpr std::int64_t kMaxTimesteps = 10'000'000;  // ceil(duration / timestep)
+inline constexpr int kMaxSubsteps = 1000;                  // substeps per timestep
+inline constexpr std::int64_t kMaxSubstepsTotal = 200'000'000;  // timesteps x substeps
+inline constexpr std::int64_t kMaxBodies = 100'000;
+inline constexpr std::int64_t kMaxCsvRows = 10'000'000;    // (timesteps + 1) x bodies, --csv
+inline constexpr double kMinLength = 1e-6;     // sizes, radii, lengths, distances (unit: m)
+inline constexpr double kMaxLength = 1e6;
+inline constexpr double kMaxCoordinate = 1e6;  // |x|, |y|, |z| of positions and points (m)
+inline constexpr double kMinMass = 1e-9;       // a dynamic body's mass, given or computed (kg)
+inline constexpr double kMaxMass = 1e12;
+inline constexpr double kMaxSpeed = 1e5;            // |velocity| (unit: m/s)
+inline constexpr double kMaxAngularSpeed = 1e6;     // |angular_velocity| (unit: degrees/s)
+inline constexpr double kMaxForce = 1e12;           // max_force (unit: N)
+inline constexpr double kMaxTorque = 1e12;          // max_torque (unit: N m)
+inline constexpr double kMaxGravity = 1e4;          // |gravity| (unit: m/s^2)
+}  // namespace limits
 
 // An sRGB colour, components in [0, 1] (as written in the file).
 struct Color {
@@ -156,6 +181,11 @@ struct Camera {
   Vec3 look_at{0, 0, 0};
   std::string follow;            // empty, or the body to aim at every frame
   int follow_index = -1;
+  // `follow: {body, offset, smoothing}`: the camera also moves with the body, at
+  // body position + offset (world axes), aiming at the body. `follow: NAME` only aims.
+  bool follow_moves = false;
+  Vec3 follow_offset{0, 0, 0};   // (unit: m); from the file, or position - body's position
+  double follow_smoothing = 0;   // time constant of the camera's lag (unit: s); 0: rigid
   Vec3 up{0, 1, 0};
   double fov = DegToRad(45);     // vertical field of view (unit: rad)
 };
@@ -174,12 +204,25 @@ struct Model {
   std::vector<Material> materials;  // named materials first, then inline ones, then the default
   std::vector<Body> bodies;
   std::vector<Joint> joints;
+  FileLoc duration_loc;          // the `duration` value, where count limits are reported
 
-  // Frames i = 0 .. floor(duration * fps); frame i shows time i / fps.
+  // Frames i = 0 .. floor(duration * fps); frame i shows time i / fps. Computed in double
+  // and saturated (a loaded model has at most limits::kMaxFrames).
   int FrameCount() const;
+  std::int64_t FrameCount64() const;
+  // Control timesteps to reach `duration`: ceil(duration / timestep - 1e-9), at least 0,
+  // saturated at INT64_MAX (a loaded model has at most limits::kMaxTimesteps).
+  std::int64_t StepCount() const;
   double FrameTime(int i) const { return i / fps; }
   // Index of the body called `name`, or -1.
   int FindBody(const std::string& body_name) const;
 };
+
+// The error for `simulate --csv` when the telemetry would have more than limits::kMaxCsvRows
+// rows ((StepCount() + 1) x bodies), at the `duration` value; nullopt when within the limit.
+std::optional<Diagnostic> CheckCsvRows(const Model& model);
+
+// A count for messages: the whole number when it fits (1234567), else like "1.2e+300".
+std::string FormatCount(double count);
 
 }  // namespace guidesim

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,8 +19,67 @@
 
 namespace guidesim::scene_internal {
 
+// ---- limits of the reader (docs/scene-format.md lists them) ------------------------------
+
+// The largest scene file LoadScene reads.
+inline constexpr long long kMaxSceneBytes = 64LL * 1024 * 1024;  // 64 MiB
+// The deepest nesting of lists and maps.
+inline constexpr int kMaxNestingDepth = 64;
+// The number of values (scalars, lists and maps) in the document. yaml-cpp spends about
+// 500 bytes on each; 200000 materials are 1.4 million.
+inline constexpr long long kMaxNodes = 2000000;
+// The number of nodes that aliases (*name) may add to the document when expanded, in total.
+inline constexpr long long kMaxAliasExpansion = 1000000;
+// How far yaml-cpp's scanner may read past the last value it produced. It holds everything
+// it reads ahead as tokens (~100 bytes of memory per byte of text): one item of a flow list
+// `[ ... ]` is read whole before any of it is produced, as is one scalar.
+inline constexpr long long kMaxLookaheadBytes = 1024 * 1024;  // 1 MiB
+// Messages longer than this are cut (they echo names from the file, which may be huge).
+inline constexpr int kMaxMessageBytes = 2048;
+// Did-you-mean hints stop after this many characters compared (a file with a huge number of
+// unknown names still reads in linear time; its later errors just have no hint).
+inline constexpr long long kMaxSuggestionWork = 50000000;
+
+// ---- text --------------------------------------------------------------------------------
+
+// `s` with every control character, DEL and byte of invalid UTF-8 written as \xNN (and \n,
+// \t, \r), so that a message never carries raw bytes from the file to the terminal.
+std::string EscapeText(std::string_view s);
+// True when `s` is valid UTF-8 with no control characters (tab included) and no DEL.
+bool IsCleanText(std::string_view s);
+
+// Parses the one YAML document of `text` safely: bounded time and memory for any input
+// (the parser cannot loop on a stray ',', nesting is limited to kMaxNestingDepth, the values
+// to kMaxNodes, the scanner's lookahead to kMaxLookaheadBytes, an alias cannot refer to the
+// node it is in, aliases expand to at most kMaxAliasExpansion nodes), refusing text that is
+// not UTF-8 (NUL bytes, control characters), several documents and unterminated quotes.
+// Returns the root node (Null for an empty file, with `empty` set), or the one error.
+struct ParsedText {
+  YAML::Node root;
+  bool empty = false;
+  std::optional<Diagnostic> error;
+};
+// The limits ParseYaml applies (tests use smaller ones).
+struct ParseLimits {
+  long long max_nodes = kMaxNodes;
+  long long max_lookahead_bytes = kMaxLookaheadBytes;
+};
+ParsedText ParseYaml(const std::string& text, const std::string& file,
+                     const ParseLimits& limits = {});
+
 // One value of the file and how messages name it.
+// Never assign a YAML::Node (or a Val, which holds one): yaml-cpp's Node has reference
+// semantics and its copy assignment rebinds the data of the node assigned to, changing the
+// document (a vector erase that moves Vals corrupted the values of the following keys).
+// Val is therefore copy-constructible only.
 struct Val {
+  Val() = default;
+  Val(const Val&) = default;
+  Val& operator=(const Val&) = delete;
+  Val& operator=(Val&&) = delete;
+  Val(YAML::Node n, FileLoc l, std::string pre, std::string p)
+      : node(std::move(n)), loc(std::move(l)), prefix(std::move(pre)), path(std::move(p)) {}
+
   YAML::Node node;
   FileLoc loc;          // the value's node, or its key when the value is empty
   std::string prefix;   // the item, e.g. "body 'ball'"; empty at top level
@@ -54,6 +114,8 @@ struct Range {
 
 // Levenshtein distance (for "did you mean" suggestions).
 int EditDistance(std::string_view a, std::string_view b);
+// min(EditDistance(a, b), limit + 1), in O(min(|a|, |b|) * limit) time.
+int EditDistanceAtMost(std::string_view a, std::string_view b, int limit);
 // The candidate within edit distance 2 of `word`, or empty.
 std::string Suggest(std::string_view word, const std::vector<std::string>& candidates);
 // " (did you mean 'x'?)" or "".
@@ -94,6 +156,9 @@ class Reader {
   bool Vector(const Val& v, Vec3& out, const Range* component = nullptr);
   // A non-zero vector, normalised.
   bool Direction(const Val& v, Vec3& out);
+  // Suggest / DidYouMean within the reader's budget (kMaxSuggestionWork).
+  std::string Suggest(std::string_view word, const std::vector<std::string>& candidates);
+  std::string DidYouMean(std::string_view word, const std::vector<std::string>& candidates);
   // "#rrggbb" or [r, g, b] with components in [0, 1].
   bool ColorValue(const Val& v, Color& out);
   // The items of a list (reports and returns nullopt when `v` is not a list).
@@ -107,6 +172,7 @@ class Reader {
   std::string file_;
   const std::string& source_;
   std::vector<Diagnostic> errors_;
+  long long suggestion_work_ = 0;
 };
 
 // A map value with a fixed set of allowed keys. The constructor reports a value that is not
@@ -139,12 +205,12 @@ class MapView {
   bool ok_ = false;
   bool had_unknown_ = false;
   std::vector<Entry> entries_;
+  // Every key seen (known or not) -> the line of its first occurrence, for duplicates.
+  std::map<std::string, int, std::less<>> seen_;
+  // Known keys -> their index in entries_.
+  std::map<std::string, size_t, std::less<>> index_;
   // Known keys offered as "did you mean": not reported again as missing.
   std::vector<std::string> suggested_;
 };
-
-// A quoted scalar that runs to the end of the file (yaml-cpp 0.7 accepts it silently):
-// returns the position of its opening quote.
-std::optional<YAML::Mark> FindUnterminatedQuote(const YAML::Node& root, const std::string& source);
 
 }  // namespace guidesim::scene_internal

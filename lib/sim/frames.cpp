@@ -33,21 +33,28 @@ std::vector<BodyPose> Interpolate(const World& world, const State& a, const Stat
 
 bool RunFrames(World& world, int first, int last,
                const std::function<bool(int, const std::vector<BodyPose>&)>& on_frame,
-               const std::function<bool(const World&)>& on_step) {
+               const std::function<bool(const World&)>& on_step,
+               const std::function<void(int, const std::vector<BodyPose>&)>& on_skipped_frame) {
   const Model& model = world.model();
   const double h = world.SubstepLength();
-  int next = first;
+  // Frames before `first` are visited only when someone wants them.
+  int next = on_skipped_frame ? 0 : first;
   bool stop = false;
+  auto emit = [&](int i, const std::vector<BodyPose>& poses) {
+    if (i >= first) return on_frame(i, poses);
+    on_skipped_frame(i, poses);
+    return true;
+  };
   // Frames at or before the current time are taken from the current state.
   while (next <= last && model.FrameTime(next) <= world.state().time + 0.5e-9 * h) {
-    if (!on_frame(next, PosesOf(world, world.state()))) return false;
+    if (!emit(next, PosesOf(world, world.state()))) return false;
     ++next;
   }
   while (next <= last && !stop) {
     world.Step([&](const State& before, const State& after) {
       while (!stop && next <= last && model.FrameTime(next) <= after.time + 0.5e-9 * h) {
         const double s = (model.FrameTime(next) - before.time) / (after.time - before.time);
-        if (!on_frame(next, Interpolate(world, before, after, s))) stop = true;
+        if (!emit(next, Interpolate(world, before, after, s))) stop = true;
         ++next;
       }
     });

@@ -1,2 +1,5 @@
 guidesim_test(scene_loader_test SOURCES loader_test.cpp LIBS guidesim_scene)
 guidesim_test(scene_mesh_test SOURCES mesh_scene_test.cpp LIBS guidesim_scene)
+guidesim_test(scene_limits_test SOURCES limits_test.cpp LIBS guidesim_scene)
+guidesim_test(scene_reader_robustness_test SOURCES reader_robustness_test.cpp LIBS guidesim_scene)
+guidesim_test(scene_asset_path_test SOURCES asset_path_test.cpp LIBS guidesim_scene)

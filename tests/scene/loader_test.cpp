@@ -565,7 +565,8 @@ TEST_F(scene_files, EmptyFile) {
     ASSERT_EQ(r.diagnostics.Total(), 1);
     EXPECT_EQ(r.diagnostics.Format(),
               path.string() +
-                  ": error: the scene file is empty (it needs at least guidesim: 1 and duration)\n");
+                  ":1:1: error: the scene file is empty (it needs at least guidesim: 1 and "
+                  "duration)\n");
   }
 }
 
