@@ -4,11 +4,13 @@
 #include <atomic>
 #include <charconv>
 #include <csignal>
-#include <fstream>
-#include <sstream>
+#include <cstring>
+#include <map>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -32,13 +34,25 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// render hashes the scene file's bytes for the manifest; the file has been loaded already,
+// this only bounds the read should it have grown since.
+constexpr std::uint64_t kMaxSceneBytesToHash = std::uint64_t{256} << 20;  // 256 MiB
+
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Loads the scene; on errors prints them all to stderr and returns nullopt.
-std::optional<Model> LoadOrReport(const std::string& path) {
-  LoadResult r = LoadScene(path);
+// Loads the scene; prints its warnings to stderr; on errors prints them all to stderr and
+// returns nullopt.
+// Mesh files are looked for in the scene's folder, then in `assets`, then in GUIDESIM_ASSETS.
+std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std::string>& assets) {
+  LoadOptions options;
+  options.asset_dirs = assets;
+  if (const char* env = std::getenv("GUIDESIM_ASSETS")) {
+    for (std::string& dir : AssetPathFolders(env)) options.asset_dirs.push_back(std::move(dir));
+  }
+  LoadResult r = LoadScene(path, options);
+  std::cerr << r.diagnostics.FormatWarnings();
   if (!r.model) {
     std::cerr << r.diagnostics.Format();
     return std::nullopt;
@@ -47,10 +61,9 @@ std::optional<Model> LoadOrReport(const std::string& path) {
 }
 
 // Timesteps needed to reach the end of the animation: the first step count whose time is at
-// or past `duration` (the last frame's time is never later than that).
-std::int64_t StepCount(const Model& m) {
-  return static_cast<std::int64_t>(std::ceil(m.duration / m.timestep - 1e-9));
-}
+// or past `duration` (the last frame's time is never later than that). Model::StepCount:
+// computed in double and saturated; a loaded model has at most limits::kMaxTimesteps.
+std::int64_t StepCount(const Model& m) { return m.StepCount(); }
 
 const char* ShapeName(ShapeKind k) {
   switch (k) {
@@ -75,7 +88,10 @@ std::string Num(double v) {
 
 std::string Vec(const Vec3& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) + "]"; }
 
-// "A:B" -> first, last; both within [0, count).
+}  // namespace
+
+// "A:B", "A" (that frame only), "A:" (A to the last), ":B" (0 to B) -> first, last; both
+// within [0, count).
 bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
                      std::string* error) {
   const size_t colon = text.find(':');
@@ -83,9 +99,14 @@ bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
     const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
     return r.ec == std::errc() && r.ptr == s.data() + s.size() && !s.empty();
   };
-  if (colon == std::string::npos || !parse(std::string_view(text).substr(0, colon), first) ||
-      !parse(std::string_view(text).substr(colon + 1), last)) {
-    *error = "--frames: expected A:B with whole numbers, got '" + text + "'";
+  const std::string_view all(text);
+  const std::string_view a = colon == std::string::npos ? all : all.substr(0, colon);
+  const std::string_view b = colon == std::string::npos ? all : all.substr(colon + 1);
+  bool ok = !a.empty() || !b.empty();  // not "" or ":" alone
+  if (ok) ok = a.empty() ? (*first = 0, true) : parse(a, first);
+  if (ok) ok = b.empty() ? (*last = count - 1, true) : parse(b, last);
+  if (!ok) {
+    *error = "--frames: expected A:B, A, A: or :B with whole numbers, got '" + text + "'";
     return false;
   }
   if (*first < 0 || *first > *last || *last >= count) {
@@ -96,17 +117,53 @@ bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
   return true;
 }
 
-// Set by SIGINT: the render stops after the current frame.
-std::atomic<bool> g_interrupted{false};
-extern "C" void OnInterrupt(int) { g_interrupted = true; }
-
-std::string ReadWholeFile(const fs::path& p, bool* ok) {
-  std::ifstream in(p, std::ios::binary);
-  *ok = static_cast<bool>(in);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string DefaultOutputFolder(const std::string& name, fs::path* dir) {
+  // Defence in depth (the scene reader checks names too): out/NAME must be a folder inside
+  // out/, so NAME is one plain path component.
+  bool plain = !name.empty() && name != "." && name != "..";
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) plain = false;
+  }
+  if (!plain) {
+    return "the scene's name '" + name +
+           "' cannot be a folder under out/ (it must be one path component: no '/', '\\' or "
+           "control characters, not '.' or '..'): choose the output folder with -o";
+  }
+  *dir = fs::path("out") / name;
+  return {};
 }
+
+namespace {
+
+// Set by SIGINT or SIGTERM (the signal's number): the render stops after the current frame,
+// the simulation after the current step.
+std::atomic<int> g_signal{0};
+extern "C" void OnStopSignal(int sig) { g_signal = sig; }
+
+// SIGINT and SIGTERM set g_signal while this lives; the previous handlers come back after.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &int_);
+    sigaction(SIGTERM, &action, &term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &int_, nullptr);
+    sigaction(SIGTERM, &term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction int_ {}, term_ {};
+};
+
+const char* SignalName(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
 
 // "paths,targets" -> overlays; "none" or "" -> no overlays.
 bool ParseOverlays(const std::string& text, std::vector<Overlay>* out, std::string* error) {
@@ -195,7 +252,7 @@ class OverlayBuilder {
 }  // namespace
 
 int RunCheck(const CheckArgs& args) {
-  const std::optional<Model> model = LoadOrReport(args.scene);
+  const std::optional<Model> model = LoadOrReport(args.scene, args.assets);
   if (!model) return kExitUsage;
   const Model& m = *model;
   std::cout << "scene: " << m.name << " (" << m.file << ") is valid\n";
@@ -237,8 +294,17 @@ int RunCheck(const CheckArgs& args) {
 }
 
 int RunSimulate(const SimulateArgs& args) {
-  const std::optional<Model> model = LoadOrReport(args.scene);
+  const std::optional<Model> model = LoadOrReport(args.scene, args.assets);
   if (!model) return kExitUsage;
+  if (!args.csv.empty()) {
+    // Bad input (a CSV of gigabytes), found before anything is written.
+    if (const std::optional<Diagnostic> d = CheckCsvRows(*model)) {
+      std::cerr << FormatDiagnostic(*d) << "\n";
+      return kExitUsage;
+    }
+  }
+  // Ctrl-C or SIGTERM stops after the current step and removes the CSV's temporary file.
+  StopSignals stop_signals;
   std::optional<AtomicFile> csv;
   if (!args.csv.empty()) {
     csv.emplace(args.csv);
@@ -263,9 +329,11 @@ int RunSimulate(const SimulateArgs& args) {
   const std::int64_t steps = StepCount(*model);
   Progress progress(static_cast<long>(steps), "steps", !args.quiet && Progress::StderrIsTerminal());
   const auto t0 = Clock::now();
-  for (std::int64_t s = 0; s < steps; ++s) {
+  std::int64_t done = 0;
+  for (; done < steps && g_signal == 0; ++done) {
     world.Step();
-    progress.Update(static_cast<long>(s + 1));
+    if (world.failed()) break;  // the guard: no row of the broken state
+    progress.Update(static_cast<long>(done + 1));
     if (csv) {
       AppendTelemetryRows(world, &rows);
       if (rows.size() > (1u << 20) && !flush_rows()) break;
@@ -273,6 +341,26 @@ int RunSimulate(const SimulateArgs& args) {
   }
   const double wall = SecondsSince(t0);
   progress.Finish();
+  if (const int sig = g_signal; sig != 0) {
+    csv.reset();  // removes the temporary file: no partial CSV is left
+    std::fprintf(stderr, "guidesim simulate: interrupted (%s) after %lld of %lld steps%s\n",
+                 SignalName(sig), static_cast<long long>(done), static_cast<long long>(steps),
+                 args.csv.empty() ? "" : ("; '" + args.csv + "' not written").c_str());
+    return 128 + sig;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
+  }
+  if (world.failed()) {
+    // The guard: the rows so far are of sound states, and they show the way to the blow-up.
+    std::string kept;
+    if (csv) {
+      const bool written = flush_rows() && csv->Commit().empty();
+      kept = written ? "; '" + args.csv + "' holds the steps before it"
+                     : "; '" + args.csv + "' could not be written either";
+    }
+    std::fprintf(stderr, "guidesim simulate: error: %s (after %lld of %lld steps%s)\n",
+                 world.failure().c_str(), static_cast<long long>(done),
+                 static_cast<long long>(steps), kept.c_str());
+    return kExitFailure;
+  }
   if (csv) {
     if (!flush_rows()) {
       std::cerr << "guidesim: error: cannot write '" << args.csv << "': " << std::strerror(errno)
@@ -284,23 +372,24 @@ int RunSimulate(const SimulateArgs& args) {
       return kExitFailure;
     }
   }
+  // The summary line every run ends with; --stats adds its line last.
+  std::printf("simulated %lld steps (%.3g s of animation) in %.2f s (%.1f steps/s)\n",
+              static_cast<long long>(steps), world.state().time, wall,
+              wall > 0 ? static_cast<double>(steps) / wall : 0.0);
   if (args.stats) {
     char line[256];
     std::snprintf(line, sizeof line, "stats: steps=%lld wall_s=%.6f ms_per_step=%.6f contacts_max=%d",
                   static_cast<long long>(steps), wall,
                   steps > 0 ? 1000.0 * wall / static_cast<double>(steps) : 0.0,
                   world.state().contacts_max);
+    std::fflush(stdout);
     std::cout << line << "\n";
-  } else {
-    std::printf("simulated %lld steps (%.3g s of animation) in %.2f s (%.1f steps/s)\n",
-                static_cast<long long>(steps), world.state().time, wall,
-                wall > 0 ? static_cast<double>(steps) / wall : 0.0);
   }
   return kExitOk;
 }
 
 int RunRender(const RenderArgs& args) {
-  const std::optional<Model> model = LoadOrReport(args.scene);
+  const std::optional<Model> model = LoadOrReport(args.scene, args.assets);
   if (!model) return kExitUsage;
   const Model& m = *model;
   int first = 0, last = m.FrameCount() - 1;
@@ -332,29 +421,68 @@ int RunRender(const RenderArgs& args) {
     }
   }
 
-  // The output folder must exist and be writable before any work is done.
-  const fs::path dir = args.output.empty() ? fs::path("out") / m.name : fs::path(args.output);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    std::cerr << "guidesim render: error: cannot create output folder '" << dir.string()
-              << "': " << ec.message() << "\n";
-    return kExitFailure;
+  // The output folder must exist and be writable before any work is done; with --no-frames
+  // nothing goes into it, and it is not made.
+  fs::path dir(args.output);
+  if (args.output.empty()) {
+    if (std::string e = DefaultOutputFolder(m.name, &dir); !e.empty()) {
+      std::cerr << "guidesim render: error: " << e << "\n";
+      return kExitUsage;
+    }
   }
-  {
+  if (!args.video.empty()) {
+    if (std::string e = VideoWriter::CheckFolder(args.video); !e.empty()) {
+      std::cerr << "guidesim render: error: " << e << "\n";
+      return kExitFailure;
+    }
+  }
+  const bool frames_to_folder = !args.no_frames;
+  FolderLock lock;  // one render at a time in a folder
+  fs::path made;    // the topmost folder this run creates (empty: dir existed)
+  if (frames_to_folder) {
+    std::error_code ec;
+    for (fs::path p = dir; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
+      made = p;
+      if (p == p.parent_path()) break;
+    }
+    fs::create_directories(dir, ec);
+    if (ec) {
+      std::cerr << "guidesim render: error: cannot create output folder '" << dir.string()
+                << "': " << ec.message() << "\n";
+      return kExitFailure;
+    }
     AtomicFile probe((dir / ".guidesim-write-test").string());
     if (std::string e = probe.Open(); !e.empty()) {
       std::cerr << "guidesim render: error: output folder '" << dir.string()
                 << "' is not writable: " << e << "\n";
       return kExitFailure;
     }
+    if (std::string e = lock.Acquire(dir.string()); !e.empty()) {
+      std::cerr << "guidesim render: error: " << e << "\n";
+      return kExitFailure;
+    }
   }
+  // Nothing was written: remove the folders this run made.
+  auto remove_if_made = [&]() {
+    if (made.empty()) return;
+    lock.Release(/*remove_file=*/true);
+    for (fs::path p = dir;; p = p.parent_path()) {
+      std::error_code ec;
+      fs::remove(p, ec);  // only if empty
+      if (p == made || p.empty() || p == p.parent_path()) break;
+    }
+  };
 
   // The folder's manifest: what shot its frames belong to.
   Manifest manifest;
   {
-    bool read = false;
-    const std::string scene_bytes = ReadWholeFile(args.scene, &read);
+    std::string scene_bytes;
+    if (std::string e = ReadRegularFile(args.scene, kMaxSceneBytesToHash, &scene_bytes);
+        !e.empty()) {
+      std::cerr << "guidesim render: error: " << e << "\n";
+      remove_if_made();
+      return kExitFailure;
+    }
     manifest.version = kVersion;
     manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
     manifest.fps = m.fps;
@@ -365,12 +493,18 @@ int RunRender(const RenderArgs& args) {
   }
   const fs::path manifest_path = dir / "manifest.json";
   std::map<std::string, std::string> existing;  // frames kept by --resume
-  if (fs::exists(manifest_path)) {
-    bool read = false;
+  if (std::error_code ec; frames_to_folder && fs::exists(fs::status(manifest_path, ec))) {
+    std::string text;
+    const std::string read_error = ReadRegularFile(manifest_path.string(), kMaxManifestBytes, &text);
+    if (!fs::is_regular_file(fs::status(manifest_path, ec))) {
+      // A folder, FIFO or device: neither readable nor replaceable (read without blocking).
+      std::cerr << "guidesim render: error: " << read_error
+                << ": remove it, or choose another -o\n";
+      return kExitFailure;
+    }
     Manifest old;
-    std::string why;
-    const std::string text = ReadWholeFile(manifest_path, &read);
-    const bool parsed = read && Manifest::FromJson(text, &old, &why);
+    std::string why = read_error;
+    const bool parsed = read_error.empty() && Manifest::FromJson(text, &old, &why);
     if ((!parsed || !old.SameShot(manifest)) && !args.force) {
       std::cerr << "guidesim render: error: output folder '" << dir.string()
                 << "' holds frames of another shot (different scene, guidesim version, fps, "
@@ -391,41 +525,50 @@ int RunRender(const RenderArgs& args) {
     error = video.Open(args.video, options.width, options.height, m.fps);
     if (!error.empty()) {
       std::cerr << "guidesim render: error: " << error << "\n";
+      remove_if_made();
       return kExitFailure;
     }
   }
   std::unique_ptr<Renderer> renderer = Renderer::Create(m, options, &error);
   if (!renderer) {
     std::cerr << "guidesim render: error: " << error << "\n";
+    remove_if_made();
     return kExitFailure;
   }
   World world(m);
   OverlayBuilder overlay(world);
   Image image;
-  int written = 0;
+  int written = 0;  // frames rendered (into PNG files, the video or both) by this run
+  int kept = 0;     // frames kept by --resume
   Progress progress(last - first + 1, "frames", !args.quiet && Progress::StderrIsTerminal());
   const auto t0 = Clock::now();
   // Simulation and rendering here; encoding and writing on the writer's threads, overlapping.
   FrameWriter writer(args.encode_threads);
-  int skipped = 0;
-  g_interrupted = false;
-  struct sigaction action {}, previous {};
-  action.sa_handler = OnInterrupt;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, &previous);
+  // The manifest lists only frames whole on disk: those the writer has finished.
+  std::map<std::string, std::string> submitted;  // file name -> state hash, being written
+  auto collect_written = [&]() {
+    for (const std::string& path : writer.TakeWritten()) {
+      const std::string name = fs::path(path).filename().string();
+      if (auto it = submitted.find(name); it != submitted.end()) {
+        manifest.frames[name] = it->second;
+        submitted.erase(it);
+      }
+    }
+  };
+  std::optional<StopSignals> stop_signals(std::in_place);  // Ctrl-C, SIGTERM
   const bool ok = RunFrames(world, first, last, [&](int i, const std::vector<BodyPose>& poses) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", i);
     const std::string state_hash = HashHex(HashPoses(poses));
     if (auto it = existing.find(name); it != existing.end() && it->second == state_hash) {
-      Image kept;  // --resume: the file must be a valid PNG of the right size
-      if (ReadPng((dir / name).string(), &kept).empty() && kept.width == options.width &&
-          kept.height == options.height) {
+      Image old;  // --resume: the file must be a valid PNG of the right size
+      if (ReadPng((dir / name).string(), &old).empty() && old.width == options.width &&
+          old.height == options.height) {
         manifest.frames[name] = state_hash;
-        ++skipped;
-        ++written;
-        progress.Update(written);
-        return !g_interrupted;
+        renderer->AdvanceCamera(poses);  // a smoothed follow camera sees every frame
+        ++kept;
+        progress.Update(written + kept);
+        return g_signal == 0;
       }
     }
     if (!options.overlays.empty()) renderer->SetOverlay(overlay.Frame(poses));
@@ -435,35 +578,71 @@ int RunRender(const RenderArgs& args) {
       if (!error.empty()) return false;
     }
     // Moved, not copied: the renderer makes a new buffer for the next frame.
-    if (!args.no_frames && !writer.Submit((dir / name).string(), std::move(image))) return false;
-    manifest.frames[name] = state_hash;
+    if (frames_to_folder) {
+      submitted[name] = state_hash;
+      if (!writer.Submit((dir / name).string(), std::move(image))) return false;
+    }
     ++written;
-    progress.Update(written);
-    if (written % 25 == 0) {
+    progress.Update(written + kept);
+    if (frames_to_folder && written % 25 == 0) {
+      collect_written();
       error = write_manifest();
       if (!error.empty()) return false;
     }
-    return !g_interrupted;  // Ctrl-C: stop after this frame
+    return g_signal == 0;  // Ctrl-C or SIGTERM: stop after this frame
   }, [&](const World&) {
     if (!options.overlays.empty()) overlay.Step();
     return true;
+  }, [&](int, const std::vector<BodyPose>& poses) {
+    renderer->AdvanceCamera(poses);  // frames before --frames A: the camera still moves
   });
-  sigaction(SIGINT, &previous, nullptr);
-  std::string write_error = writer.Finish();
-  if (write_error.empty() && !args.no_frames) write_error = write_manifest();
-  const bool interrupted = g_interrupted;
-  if (ok && write_error.empty() && !args.video.empty() && !interrupted) write_error = video.Close();
-  progress.Finish();
-  if (interrupted && write_error.empty()) {
-    std::fprintf(stderr,
-                 "guidesim render: interrupted after %d frames; %s is valid: rerun with --resume "
-                 "to go on\n",
-                 written, manifest_path.string().c_str());
-    return 130;  // 128 + SIGINT, as shells report it
+  const int stop_signal = g_signal;
+  stop_signals.reset();
+  const bool interrupted = stop_signal != 0;
+  // Errors: of the frames (rendering, the video, a PNG), then of the manifest.
+  std::string frame_error = writer.Finish();
+  if (frame_error.empty() && !ok && !interrupted) frame_error = error;
+  // The guard stopped the world: the frames before the blow-up are sound and kept.
+  if (frame_error.empty() && world.failed()) frame_error = world.failure();
+  collect_written();
+  std::string manifest_error;
+  if (frames_to_folder) {
+    if (!manifest.frames.empty()) {
+      // Also after a failed write (a full disk): the frames that are whole stay usable.
+      manifest_error = write_manifest();
+    } else {
+      remove_if_made();  // nothing in it: leave no folder or manifest behind
+    }
   }
-  if ((!ok && !interrupted) || !write_error.empty()) {
-    std::cerr << "guidesim render: error: " << (write_error.empty() ? error : write_error) << "\n";
+  if (ok && frame_error.empty() && manifest_error.empty() && !args.video.empty() && !interrupted) {
+    frame_error = video.Close();
+  }
+  progress.Finish();
+  const int listed = static_cast<int>(manifest.frames.size());
+  if (!frame_error.empty() || !manifest_error.empty()) {
+    if (!frame_error.empty()) std::cerr << "guidesim render: error: " << frame_error << "\n";
+    if (!manifest_error.empty()) {
+      std::cerr << "guidesim render: error: " << manifest_error << " (the list of the " << listed
+                << " frames written whole is lost: --resume will redo them)\n";
+    } else if (listed > 0) {
+      std::cerr << "guidesim render: " << manifest_path.string() << " lists the " << listed
+                << " frames written whole: rerun with --resume to go on\n";
+    }
     return kExitFailure;
+  }
+  if (interrupted) {
+    if (listed > 0) {
+      std::fprintf(stderr,
+                   "guidesim render: interrupted (%s) after %d frames (%d written, %d kept by "
+                   "--resume); %s is valid: rerun with --resume to go on\n",
+                   SignalName(stop_signal), written + kept, written, kept,
+                   manifest_path.string().c_str());
+    } else {
+      std::fprintf(stderr, "guidesim render: interrupted (%s) after %d frames%s\n",
+                   SignalName(stop_signal), written + kept,
+                   frames_to_folder ? ": no frame was written" : "; no video was written");
+    }
+    return 128 + stop_signal;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
   }
   const double wall = SecondsSince(t0);
   const double fps = wall > 0 ? written / wall : 0.0;
@@ -471,11 +650,11 @@ int RunRender(const RenderArgs& args) {
     std::printf("wrote %s (%d frames) in %.2f s (%.2f fps)\n", args.video.c_str(), written, wall,
                 fps);
   } else {
-    std::printf("wrote %d frames (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
-                "(%.2f fps)%s\n",
-                written, first, last, dir.string().c_str(), args.video.empty() ? "" : " and ",
-                args.video.c_str(), wall, fps,
-                skipped ? (", " + std::to_string(skipped) + " kept by --resume").c_str() : "");
+    std::printf("wrote %d frames%s (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
+                "(%.2f fps)\n",
+                written, kept ? (", kept " + std::to_string(kept) + " by --resume").c_str() : "",
+                first, last, dir.string().c_str(), args.video.empty() ? "" : " and ",
+                args.video.c_str(), wall, fps);
   }
   return kExitOk;
 }

@@ -1,7 +1,10 @@
 #pragma once
 // The guidesim subcommands. Each returns the process exit status.
+#include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace guidesim {
 
@@ -9,12 +12,18 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  // runtime failure (unwritable output, GL error, ...)
 inline constexpr int kExitUsage = 2;    // bad input: scene errors, usage mistakes
 
+// An output folder's manifest.json is read only up to this size (one entry is about 70
+// bytes: room for the most frames a scene may have, limits::kMaxFrames = 1,000,000).
+inline constexpr std::uint64_t kMaxManifestBytes = std::uint64_t{128} << 20;  // 128 MiB
+
 struct CheckArgs {
   std::string scene;
+  std::vector<std::string> assets;  // --assets folders, searched for mesh files
 };
 
 struct SimulateArgs {
   std::string scene;
+  std::vector<std::string> assets;  // --assets folders, searched for mesh files
   std::string csv;
   bool stats = false;
   bool quiet = false;            // no progress bar
@@ -22,8 +31,9 @@ struct SimulateArgs {
 
 struct RenderArgs {
   std::string scene;
+  std::vector<std::string> assets;  // --assets folders, searched for mesh files
   std::string output;
-  std::string frames;            // "A:B"
+  std::string frames;            // "A:B", "A", "A:" or ":B"
   std::optional<int> width, height, samples;
   std::optional<std::string> overlay;  // "paths,targets,..." or "none"; default: the scene's
   bool quiet = false;            // no progress bar
@@ -33,6 +43,14 @@ struct RenderArgs {
   bool resume = false;           // keep the frames that match the folder's manifest
   bool force = false;            // overwrite a folder made by another shot
 };
+
+// `--frames` text: "A:B" (inclusive), "A" (that frame only), "A:" (A to the last frame) or
+// ":B" (0 to B), within [0, count). False and *error (the message) otherwise.
+bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
+                     std::string* error);
+// render's folder when -o is not given: out/NAME. Empty string, or the error message when
+// NAME is not one plain path component (out/NAME would not be inside out/).
+std::string DefaultOutputFolder(const std::string& name, std::filesystem::path* dir);
 
 int RunCheck(const CheckArgs& args);
 int RunSimulate(const SimulateArgs& args);

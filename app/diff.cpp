@@ -105,10 +105,11 @@ FrameResult Compare(const std::string& name, const fs::path& ref, const fs::path
   r.pixels = static_cast<std::int64_t>(a.width) * a.height;
   r.fraction = DifferingFraction(a, b, args.max_diff);
   r.psnr = Psnr(a, b);
-  const bool fraction_ok = r.fraction <= args.max_fraction;
+  const std::optional<double> fraction_limit = FractionLimit(args);
+  const bool fraction_ok = !fraction_limit || r.fraction <= *fraction_limit;
   const bool psnr_ok = !args.min_psnr || r.psnr >= *args.min_psnr;
   r.status = fraction_ok && psnr_ok ? Status::kOk : Status::kFail;
-  if (heat) *heat = HeatMap(a, b);
+  if (heat && r.max_diff > 0) *heat = HeatMap(a, b);
   return r;
 }
 
@@ -142,9 +143,15 @@ int Usage(const std::string& msg) {
 
 }  // namespace
 
+std::optional<double> FractionLimit(const DiffArgs& args) {
+  if (args.max_fraction) return args.max_fraction;
+  if (args.min_psnr) return std::nullopt;
+  return 0.0;
+}
+
 int RunDiff(const DiffArgs& args) {
   if (args.max_diff < 0 || args.max_diff > 255) return Usage("--max-diff must be 0..255");
-  if (!(args.max_fraction >= 0.0 && args.max_fraction <= 1.0)) {
+  if (args.max_fraction && !(*args.max_fraction >= 0.0 && *args.max_fraction <= 1.0)) {
     return Usage("--max-fraction must be 0..1");
   }
   if (args.min_psnr && !(std::isfinite(*args.min_psnr) && *args.min_psnr >= 0.0)) {
@@ -201,33 +208,41 @@ int RunDiff(const DiffArgs& args) {
 
   std::vector<FrameResult> results;
   bool write_failed = false;
-  std::printf("%-24s %8s %10s %10s  %s\n", "frame", "max diff", "fraction", "PSNR dB",
-              "status");
+  // The table goes to stdout unless --summary; errors go to stderr either way.
+  auto row = [&](const char* fmt, auto... values) {
+    if (!args.summary) std::printf(fmt, values...);
+  };
+  row("%-24s %8s %10s %10s  %s\n", "frame", "max diff", "fraction", "PSNR dB", "status");
   for (const std::string& n : names) {
     const fs::path rp = ref_dir ? ref / n : ref, np = ref_dir ? cand / n : cand;
     Image heat;
     FrameResult r = Compare(n, rp, np, args, args.out.empty() ? nullptr : &heat);
     if (r.status == Status::kUnreadable) {
-      std::printf("%-24s %8s %10s %10s  %s\n", n.c_str(), "-", "-", "-", StatusName(r.status));
+      row("%-24s %8s %10s %10s  %s\n", n.c_str(), "-", "-", "-", StatusName(r.status));
       std::cerr << "diff: error: " << r.error << "\n";
     } else if (r.status == Status::kSizeMismatch) {
-      std::printf("%-24s %8s %10s %10s  %s (%dx%d vs %dx%d)\n", n.c_str(), "-", "-", "-",
-                  StatusName(r.status), r.ref_w, r.ref_h, r.new_w, r.new_h);
+      row("%-24s %8s %10s %10s  %s (%dx%d vs %dx%d)\n", n.c_str(), "-", "-", "-",
+          StatusName(r.status), r.ref_w, r.ref_h, r.new_w, r.new_h);
     } else {
-      std::printf("%-24s %8d %10.6f %10s  %s\n", n.c_str(), r.max_diff, r.fraction,
-                  PsnrText(r.psnr).c_str(), StatusName(r.status));
+      row("%-24s %8d %10.6f %10s  %s\n", n.c_str(), r.max_diff, r.fraction,
+          PsnrText(r.psnr).c_str(), StatusName(r.status));
       if (!args.out.empty()) {
-        const std::string err = WritePng((fs::path(args.out) / n).string(), heat);
-        if (!err.empty()) {
-          std::cerr << "diff: error: " << err << "\n";
-          write_failed = true;
+        const fs::path map = fs::path(args.out) / n;
+        if (r.max_diff > 0) {
+          const std::string err = WritePng(map.string(), heat);
+          if (!err.empty()) {
+            std::cerr << "diff: error: " << err << "\n";
+            write_failed = true;
+          }
+        } else if (std::error_code rm; fs::is_regular_file(fs::symlink_status(map, rm))) {
+          fs::remove(map, rm);  // identical now: no heat map, not even an old one
         }
       }
     }
     results.push_back(std::move(r));
   }
-  for (const std::string& n : missing) std::printf("%-24s missing from NEW\n", n.c_str());
-  for (const std::string& n : extra) std::printf("%-24s extra in NEW\n", n.c_str());
+  for (const std::string& n : missing) row("%-24s missing from NEW\n", n.c_str());
+  for (const std::string& n : extra) row("%-24s extra in NEW\n", n.c_str());
 
   int failed = 0, size_mismatches = 0;
   for (const FrameResult& r : results) {
@@ -249,7 +264,8 @@ int RunDiff(const DiffArgs& args) {
     j["ref"] = args.ref;
     j["new"] = args.cand;
     j["max_diff"] = args.max_diff;
-    j["max_fraction"] = args.max_fraction;
+    const std::optional<double> fraction_limit = FractionLimit(args);
+    j["max_fraction"] = fraction_limit ? json(*fraction_limit) : json(nullptr);
     j["min_psnr"] = args.min_psnr ? json(*args.min_psnr) : json(nullptr);
     j["frames"] = json::array();
     json sizes = json::array();

@@ -10,13 +10,21 @@ struct DiffArgs {
   std::string ref;                 // folder or PNG file
   std::string cand;                // NEW: folder or PNG file (the same kind as ref)
   int max_diff = 0;                // a pixel differs when a channel differs by more, 0..255
-  double max_fraction = 0.0;       // allowed fraction of differing pixels per frame, 0..1
+  // Allowed fraction of differing pixels per frame, 0..1. When neither it nor min_psnr is
+  // given, 0; with min_psnr alone, frames are judged by PSNR only.
+  std::optional<double> max_fraction;
   std::optional<double> min_psnr;  // minimum PSNR in dB per frame, if given
-  std::string out;                 // folder for the heat maps (none when empty)
+  std::string out;                 // folder for the heat maps of frames that differ
   std::string json;                // machine-readable report (none when empty)
+  bool summary = false;            // print the summary line only, not the table
 };
 
-// Prints a table and a summary line to stdout. Returns 0 when every frame is within
+// The fraction limit a frame is judged by: --max-fraction if given, else none when --psnr is
+// given (PSNR alone judges), else 0.
+std::optional<double> FractionLimit(const DiffArgs& args);
+
+// Prints a table (unless args.summary) and a summary line to stdout. Heat maps are written
+// only for frames with a differing pixel. Returns 0 when every frame is within
 // tolerance and none is missing, extra or of another size; 1 otherwise (also for unreadable
 // PNGs and unwritable outputs); 2 on usage errors.
 int RunDiff(const DiffArgs& args);

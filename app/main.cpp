@@ -30,24 +30,37 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand(
       "check", "Validate a scene and print its bodies, actuators, joints, frames and duration");
   check_cmd->add_option("scene", check.scene, "Scene file (YAML, format v1)")->required();
+  check_cmd->add_option("--assets", check.assets,
+                        "Folder searched for mesh files after the scene's folder (repeatable; "
+                        "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
 
   SimulateArgs sim;
   CLI::App* sim_cmd =
       app.add_subcommand("simulate", "Run the simulation without rendering; write telemetry");
   sim_cmd->add_option("scene", sim.scene, "Scene file (YAML, format v1)")->required();
+  sim_cmd->add_option("--assets", sim.assets,
+                      "Folder searched for mesh files after the scene's folder (repeatable; "
+                      "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
   sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
   sim_cmd->add_flag("--stats", sim.stats,
-                    "Print 'stats: steps=N wall_s=X ms_per_step=Y contacts_max=Z' at the end");
+                    "Also print 'stats: steps=N wall_s=X ms_per_step=Y contacts_max=Z', last");
   sim_cmd->add_flag("-q,--quiet", sim.quiet, "No progress bar (it is drawn only on a terminal)");
 
   RenderArgs render;
   CLI::App* render_cmd =
       app.add_subcommand("render", "Simulate the scene and write its frames as PNG files");
   render_cmd->add_option("scene", render.scene, "Scene file (YAML, format v1)")->required();
+  render_cmd->add_option("--assets", render.assets,
+                         "Folder searched for mesh files after the scene's folder (repeatable; "
+                         "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
   render_cmd->add_option("-o,--output", render.output,
                          "Output folder (default: out/NAME, NAME the scene's name)");
   render_cmd->add_option("--frames", render.frames,
-                         "Frames A:B to write, inclusive (the simulation still starts at 0)");
+                         "Frames to write: A:B (inclusive), A (that one), A: (A to the last) or "
+                         ":B (0 to B); the simulation still starts at 0");
   render_cmd->add_option("--width", render.width, "Frame width in pixels, 16..8192")
       ->check(CLI::Range(16, 8192));
   render_cmd->add_option("--height", render.height, "Frame height in pixels, 16..8192")
@@ -81,12 +94,16 @@ int main(int argc, char** argv) {
                        "A pixel differs when a channel differs by more than N, 0..255 (default 0)")
       ->check(CLI::Range(0, 255));
   diff_cmd->add_option("--max-fraction", diff.max_fraction,
-                       "Allowed fraction of differing pixels per frame, 0..1 (default 0)")
+                       "Allowed fraction of differing pixels per frame, 0..1 (default 0; with "
+                       "--psnr alone, not checked)")
       ->check(CLI::Range(0.0, 1.0));
   diff_cmd->add_option("--psnr", diff.min_psnr, "Minimum PSNR per frame in dB")
       ->check(CLI::NonNegativeNumber);
-  diff_cmd->add_option("--out", diff.out, "Write heat-map difference images into this folder");
+  diff_cmd->add_option("--out", diff.out,
+                       "Write heat-map difference images into this folder (for frames that "
+                       "differ)");
   diff_cmd->add_option("--json", diff.json, "Write a machine-readable JSON report");
+  diff_cmd->add_flag("--summary", diff.summary, "Print the summary line only, not the table");
 
   try {
     app.parse(argc, argv);

@@ -1,48 +1,105 @@
 #!/usr/bin/env bash
-# Renders every scene under scenes/ (or the ones named) into out/NAME, N at a time, with a log
-# per scene in out/logs/NAME.log; prints a summary and fails if any scene fails.
-# OUT_ROOT=DIR puts the folders under DIR instead of out/.
-#   scripts/render-all.sh [-j N] [SCENE.yaml ...] [-- extra guidesim render options]
+# Renders scenes into OUT/NAME, N at a time, with a log per scene in OUT/logs/NAME.log; prints
+# a line per scene and a summary, and fails if any scene fails.
+#   scripts/render-all.sh [-j N] [-o OUT] [--build] [SCENE.yaml ...] [-- extra render options]
+# SCENE and OUT are relative to where it is run; OUT defaults to $OUT_ROOT, else ./out. With no
+# SCENE, every scene under the repository's scenes/. NAME is the file's name without .yaml,
+# prefixed with its folder's name ("bird_calm") unless the folder is called scenes.
+# The guidesim used (said on the first line): $GUIDESIM, else guidesim on PATH, else the
+# repository's build/app/guidesim. Nothing is built unless --build (cmake, into $BUILD_DIR,
+# default the repository's build/; its output in OUT/logs/build.log). Nothing is written
+# outside OUT (and that build folder). Exit status: 0 all rendered, 1 a scene failed, 2 usage.
 set -uo pipefail
-cd "$(dirname "$0")/.."
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 JOBS=1
+BUILD=0
+OUT=${OUT_ROOT:-out}
 SCENES=()
 EXTRA=()
+usage() { echo "render-all: $1 (see scripts/render-all.sh --help)" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    -j) JOBS=${2:?-j needs a number}; shift 2 ;;
+    -j) [ $# -ge 2 ] || usage "-j needs a number"; JOBS=$2; shift 2 ;;
     -j*) JOBS=${1#-j}; shift ;;
+    -o) [ $# -ge 2 ] || usage "-o needs a folder"; OUT=$2; shift 2 ;;
+    --build) BUILD=1; shift ;;
     --) shift; EXTRA=("$@"); break ;;
-    -h|--help) sed -n '2,4p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) usage "unknown option '$1'" ;;
     *) SCENES+=("$1"); shift ;;
   esac
 done
-[[ "$JOBS" =~ ^[1-9][0-9]*$ ]] || { echo "render-all: -j wants a positive number, got '$JOBS'" >&2; exit 2; }
-BUILD_DIR=${BUILD_DIR:-build}
-BIN=${GUIDESIM:-$BUILD_DIR/app/guidesim}
-if [ -z "${GUIDESIM:-}" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null && \
-    cmake --build "$BUILD_DIR" --target guidesim >/dev/null || { echo "render-all: build failed" >&2; exit 1; }
-fi
-if [ ${#SCENES[@]} -eq 0 ]; then
-  mapfile -t SCENES < <(find scenes -name '*.yaml' | sort)
-fi
-OUT_ROOT=${OUT_ROOT:-out}
-mkdir -p "$OUT_ROOT/logs"
-export BIN OUT_ROOT
-render_one() {
-  local scene=$1; shift
-  local name; name=$(basename "$scene" .yaml)
-  [ "$(dirname "$scene")" != "scenes" ] && name="$(basename "$(dirname "$scene")")_$name"
-  if "$BIN" render "$scene" -o "$OUT_ROOT/$name" -q "$@" >"$OUT_ROOT/logs/$name.log" 2>&1; then
-    echo "ok      $scene -> $OUT_ROOT/$name"
-  else
-    echo "FAILED  $scene ($OUT_ROOT/logs/$name.log)"
+[[ "$JOBS" =~ ^[1-9][0-9]*$ ]] || usage "-j wants a positive number, got '$JOBS'"
+[ -n "$OUT" ] || usage "-o wants a folder"
+
+# The binary: say which one, never build unasked.
+if [ "$BUILD" = 1 ]; then
+  BUILD_DIR=${BUILD_DIR:-$REPO/build}
+  mkdir -p "$OUT/logs" || exit 1
+  echo "render-all: building $BUILD_DIR/app/guidesim (log: $OUT/logs/build.log)"
+  if ! { cmake -S "$REPO" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release &&
+         cmake --build "$BUILD_DIR" --target guidesim; } >"$OUT/logs/build.log" 2>&1; then
+    echo "render-all: the build failed; the end of $OUT/logs/build.log:" >&2
+    tail -n 20 "$OUT/logs/build.log" >&2
+    exit 1
   fi
+  BIN=$BUILD_DIR/app/guidesim
+  FROM="built with --build"
+elif [ -n "${GUIDESIM:-}" ]; then
+  BIN=$GUIDESIM
+  FROM="from \$GUIDESIM"
+elif BIN=$(command -v guidesim); then
+  FROM="from PATH"
+elif [ -x "$REPO/build/app/guidesim" ]; then
+  BIN=$REPO/build/app/guidesim
+  FROM="the repository's build/"
+else
+  echo "render-all: no guidesim: put it on PATH, set GUIDESIM=/path/to/guidesim, or pass --build" >&2
+  exit 1
+fi
+case "$BIN" in /*) ;; */*) BIN=$PWD/$BIN ;; esac  # relative to the caller, like the scenes
+[ -x "$BIN" ] || { echo "render-all: '$BIN' ($FROM) is not an executable file" >&2; exit 1; }
+echo "render-all: using $BIN ($FROM)"
+
+if [ ${#SCENES[@]} -eq 0 ]; then
+  mapfile -t SCENES < <(find "$REPO/scenes" -name '*.yaml' | LC_ALL=C sort)
+fi
+# One output folder per scene: two scenes with the same NAME would share one.
+NAMES=()
+declare -A SEEN=()
+for scene in "${SCENES[@]}"; do
+  name=$(basename "$scene" .yaml)
+  parent=$(basename "$(dirname "$scene")")
+  [ "$parent" != scenes ] && [ "$parent" != . ] && [ "$parent" != / ] && name="${parent}_$name"
+  if [ -n "${SEEN[$name]:-}" ]; then
+    usage "'${SEEN[$name]}' and '$scene' would both render into $OUT/$name"
+  fi
+  SEEN[$name]=$scene
+  NAMES+=("$name")
+done
+mkdir -p "$OUT/logs" || exit 1
+export BIN OUT
+# Prints the scene's lines, each prefixed with its index and a tab (for the sort below).
+render_one() {
+  local k=$1 scene=$2 name=$3; shift 3
+  local log="$OUT/logs/$name.log" status=0
+  "$BIN" render "$scene" -o "$OUT/$name" -q "$@" >"$log" 2>&1 || status=$?
+  {
+    if [ "$status" -eq 0 ]; then
+      echo "ok      $scene -> $OUT/$name"
+    else
+      # The error itself, not only where the log is.
+      echo "FAILED  $scene (exit $status; log: $log)"
+      grep -m 3 'error' "$log" | sed 's/^/          /'
+    fi
+  } | sed "s/^/$k\t/"
 }
 export -f render_one
 start=$(date +%s)
-results=$(printf '%s\n' "${SCENES[@]}" | xargs -P "$JOBS" -I{} bash -c 'render_one "$@"' _ {} "${EXTRA[@]}")
+# In the scenes' order, whatever order they finish in.
+results=$(for k in "${!SCENES[@]}"; do printf '%s\0%s\0%s\0' "$k" "${SCENES[$k]}" "${NAMES[$k]}"; done |
+          xargs -0 -n 3 -P "$JOBS" bash -c 'render_one "${@: -3:1}" "${@: -2:1}" "${@: -1}" "${@:1:$#-3}"' _ \
+            "${EXTRA[@]}" 2>&1 | LC_ALL=C sort -t "$(printf '\t')" -k1,1n -s | cut -f2-)
 echo "$results"
 failed=$(grep -c '^FAILED' <<<"$results" || true)
 total=${#SCENES[@]}

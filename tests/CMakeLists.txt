@@ -29,12 +29,20 @@ set_tests_properties(regress PROPERTIES
   TIMEOUT 600)
 
 # scripts/render-all.sh: renders the scenes it is given in parallel, fails if one fails.
+# (Each test its own -o: the two render small.yaml, and a folder takes one render at a time.)
 add_test(NAME render_all_renders_scenes COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render-all.sh -j 2
+  -o ${PROJECT_BINARY_DIR}/render-all/ok
   tests/app/data/small.yaml tests/app/data/rest.yaml -- --width 32 --height 32 --samples 1
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME render_all_fails_on_a_bad_scene COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render-all.sh
+  -o ${PROJECT_BINARY_DIR}/render-all/bad
   tests/app/data/small.yaml tests/app/data/bad.yaml -- --width 32 --height 32 --samples 1
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(render_all_fails_on_a_bad_scene PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(render_all_renders_scenes render_all_fails_on_a_bad_scene PROPERTIES
-  ENVIRONMENT "GUIDESIM=${PROJECT_BINARY_DIR}/app/guidesim;OUT_ROOT=${PROJECT_BINARY_DIR}/render-all")
+  ENVIRONMENT "GUIDESIM=${PROJECT_BINARY_DIR}/app/guidesim")
+# ... run from elsewhere, with guidesim on PATH: relative paths, nothing written outside -o.
+add_test(NAME render_all_writes_only_under_its_root COMMAND bash
+  ${PROJECT_SOURCE_DIR}/tests/app/render_all_test.sh ${PROJECT_SOURCE_DIR}
+  ${PROJECT_BINARY_DIR}/app/guidesim)
+set_tests_properties(render_all_writes_only_under_its_root PROPERTIES TIMEOUT 300)

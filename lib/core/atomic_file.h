@@ -1,6 +1,7 @@
 #pragma once
 // Atomic output: write to a temporary file in the destination folder, then rename it over
 // the destination. An interrupted run never leaves a truncated file under the final name.
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -30,5 +31,39 @@ class AtomicFile {
 
 // Writes `bytes` to `path` atomically. Empty string on success, else a message.
 std::string WriteFileAtomically(const std::string& path, const std::string& bytes);
+
+// Reads the whole of `path` into *bytes, only if it is a regular file (symbolic links
+// followed) of at most `max_bytes`: a FIFO, a device such as /dev/zero or a folder is refused
+// at once, without blocking or reading. Empty string on success, else a message naming the
+// file ("cannot read 'x': not a regular file (a FIFO)", "... is N bytes, more than the limit
+// of M").
+std::string ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes);
+
+// Opens `path` for reading only if it is a regular file (without blocking on a FIFO). Returns
+// the stream, or nullptr and *error ("cannot read 'x': ...").
+std::FILE* OpenRegularFile(const std::string& path, std::string* error);
+
+// An exclusive lock on a folder, held until destruction (or the process's end): flock(2) on
+// the file kLockFileName inside it, which stays there (removing it would race with the next
+// holder) and holds the holder's process id, for the message of the one refused.
+class FolderLock {
+ public:
+  static constexpr const char* kLockFileName = ".guidesim.lock";
+  FolderLock() = default;
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+  // Takes the lock without waiting. Empty string on success, else a message: the folder is
+  // in use by another process (its id when known), or the lock file cannot be made.
+  std::string Acquire(const std::string& folder);
+  // Releases the lock; with remove_file, also deletes the lock file (for a folder about to
+  // be removed because nothing was written into it).
+  void Release(bool remove_file = false);
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+};
 
 }  // namespace guidesim

@@ -21,9 +21,11 @@ FrameWriter::~FrameWriter() {
 
 void FrameWriter::Write(const Job& job) {
   const std::string e = WritePng(job.path, job.image);
+  std::lock_guard<std::mutex> lock(mutex_);
   if (!e.empty()) {
-    std::lock_guard<std::mutex> lock(mutex_);
     if (error_.empty()) error_ = e;
+  } else {
+    written_.push_back(job.path);
   }
 }
 
@@ -68,6 +70,13 @@ std::string FrameWriter::Finish() {
   std::unique_lock<std::mutex> lock(mutex_);
   idle_.wait(lock, [&] { return queue_.empty() && busy_ == 0; });
   return error_;
+}
+
+std::vector<std::string> FrameWriter::TakeWritten() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  out.swap(written_);
+  return out;
 }
 
 }  // namespace guidesim

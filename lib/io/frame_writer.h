@@ -26,6 +26,9 @@ class FrameWriter {
   bool Submit(std::string path, Image image);
   // Waits for every queued frame. Returns the first error, or an empty string.
   std::string Finish();
+  // The paths whole on disk (written and renamed) since the last call, in no set order:
+  // what a manifest may list.
+  std::vector<std::string> TakeWritten();
 
  private:
   struct Job {
@@ -43,6 +46,7 @@ class FrameWriter {
   size_t max_queued_;
   bool stop_ = false;
   std::string error_;
+  std::vector<std::string> written_;
 };
 
 }  // namespace guidesim

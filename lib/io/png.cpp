@@ -75,14 +75,14 @@ std::string WritePng(const std::string& path, const Image& image, const PngOptio
 }
 
 std::string ReadPng(const std::string& path, Image* image) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return "cannot read '" + path + "': " + std::strerror(errno);
+  std::string error;
+  std::FILE* f = OpenRegularFile(path, &error);
+  if (!f) return error;
   unsigned char sig[8];
   if (std::fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
     std::fclose(f);
     return "'" + path + "' is not a PNG file";
   }
-  std::string error;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, ErrorToMessage,
                                            IgnoreWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -99,7 +99,26 @@ std::string ReadPng(const std::string& path, Image* image) {
   }
   png_init_io(png, f);
   png_set_sig_bytes(png, 8);
+  // libpng's own limit (1,000,000 a side) would let 1,000,000 x 1,000,000 through to the
+  // allocation; the check below has the limits and a clearer message.
+  png_set_user_limits(png, 0x7fffffff, 0x7fffffff);
   png_read_info(png, info);
+  {
+    const std::uint64_t w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    std::string why;
+    if (w > kMaxPngSide || h > kMaxPngSide) {
+      why = "more than the limit of " + std::to_string(kMaxPngSide) + " pixels a side";
+    } else if (w * h > kMaxPngPixels) {
+      why = std::to_string(w * h) + " pixels, more than the limit of " +
+            std::to_string(kMaxPngPixels);
+    }
+    if (!why.empty()) {
+      png_destroy_read_struct(&png, &info, nullptr);
+      std::fclose(f);
+      return "cannot read '" + path + "': its header says " + std::to_string(w) + "x" +
+             std::to_string(h) + " pixels, " + why;
+    }
+  }
   png_set_strip_16(png);
   png_set_strip_alpha(png);
   png_set_palette_to_rgb(png);

@@ -1,10 +1,17 @@
 #pragma once
 // PNG files through libpng: 8-bit RGB, written atomically.
+#include <cstdint>
 #include <string>
 
 #include "core/image.h"
 
 namespace guidesim {
+
+// ReadPng refuses a PNG whose header claims more than these, before allocating anything:
+// twice the widest frame `render` writes (8192) a side, and as many pixels as its largest
+// frame (8192 x 8192: 192 MiB as RGB).
+inline constexpr std::uint32_t kMaxPngSide = 16384;
+inline constexpr std::uint64_t kMaxPngPixels = std::uint64_t{1} << 26;  // 67,108,864
 
 struct PngOptions {
   // zlib level 1 with no row filter: 7.2 ms for a rendered 1280x720 frame here (122 KB),
@@ -19,7 +26,9 @@ std::string EncodePng(const Image& image, std::string* bytes, const PngOptions& 
 // Writes `image` to `path` atomically (temporary file, then rename). Empty string or error.
 std::string WritePng(const std::string& path, const Image& image, const PngOptions& options = {});
 
-// Reads an 8-bit (or 16-bit, reduced) RGB, RGBA, grey or palette PNG into RGB.
+// Reads an 8-bit (or 16-bit, reduced) RGB, RGBA, grey or palette PNG into RGB. Only a
+// regular file is read (a FIFO or a device is refused at once), and only up to kMaxPngSide
+// a side and kMaxPngPixels in all.
 std::string ReadPng(const std::string& path, Image* image);
 
 }  // namespace guidesim

@@ -1,14 +1,20 @@
 #include "io/video.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+#include <vector>
+
+extern char** environ;
 
 namespace guidesim {
 namespace {
@@ -17,30 +23,24 @@ namespace fs = std::filesystem;
 
 std::string Extension(const std::string& path) { return fs::path(path).extension().string(); }
 
-// Single-quoted for the shell.
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string Codec(const std::string& ext) {
+std::vector<std::string> Codec(const std::string& ext) {
   if (ext == ".mp4") {
     // yuv420p needs even sizes: pad by one pixel where needed.
-    return "-vf " + Quote("pad=ceil(iw/2)*2:ceil(ih/2)*2") +
-           " -c:v libx264 -preset veryfast -crf 18 -pix_fmt yuv420p -movflags +faststart";
+    return {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "veryfast",
+            "-crf", "18", "-pix_fmt", "yuv420p", "-movflags", "+faststart"};
   }
-  if (ext == ".webm") return "-c:v libvpx-vp9 -deadline realtime -cpu-used 8 -b:v 0 -crf 32";
-  return "-filter_complex " + Quote("split[a][b];[a]palettegen[p];[b][p]paletteuse");  // .gif
+  if (ext == ".webm") {
+    return {"-c:v", "libvpx-vp9", "-deadline", "realtime", "-cpu-used", "8", "-b:v", "0",
+            "-crf", "32"};
+  }
+  return {"-filter_complex", "split[a][b];[a]palettegen[p];[b][p]paletteuse"};  // .gif
 }
 
-std::string ReadLog(const std::string& log) {
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-  return s;
+// "exited with status 1", "was killed by signal 9".
+std::string StatusText(int status) {
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "was killed by signal " + std::to_string(WTERMSIG(status));
+  return "failed (wait status " + std::to_string(status) + ")";
 }
 
 }  // namespace
@@ -62,15 +62,57 @@ std::string VideoWriter::FindFfmpeg() {
   return {};
 }
 
+std::string VideoWriter::CheckFolder(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  const fs::path dir = parent.empty() ? fs::path(".") : parent;
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) {
+    return "--video: the folder of '" + path + "', '" + dir.string() +
+           "', does not exist (guidesim creates the frame folder, not the video's)";
+  }
+  if (!fs::is_directory(st)) return "--video: '" + dir.string() + "' is not a folder";
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    return "--video: cannot write into '" + dir.string() + "': " + std::strerror(errno);
+  }
+  return {};
+}
+
+std::string VideoWriter::ReadLog() const {
+  std::string s;
+  if (log_fd_ < 0) return s;
+  char buf[4096];
+  // The first 4 KiB is plenty: ffmpeg's first error line says why.
+  const ssize_t n = ::pread(log_fd_, buf, sizeof buf, 0);
+  if (n > 0) s.assign(buf, static_cast<size_t>(n));
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  for (char& c : s) {
+    if (c == '\n') c = ' ';
+  }
+  return s;
+}
+
 VideoWriter::~VideoWriter() {
-  if (pipe_) {
-    ::pclose(pipe_);
+  if (pipe_) {  // abandoned (an error elsewhere): stop ffmpeg, keep no partial video
+    std::fclose(pipe_);
+    ::kill(pid_, SIGTERM);
+    Wait();
     std::remove(tmp_.c_str());
   }
-  if (!log_.empty()) std::remove(log_.c_str());
+  if (log_fd_ >= 0) ::close(log_fd_);
+}
+
+int VideoWriter::Wait() {
+  int status = 0;
+  if (pid_ <= 0) return status;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  return status;
 }
 
 std::string VideoWriter::Open(const std::string& path, int width, int height, double fps) {
+  if (pipe_) return "video is already open";
   const std::string ffmpeg = FindFfmpeg();
   if (ffmpeg.empty()) {
     return "--video needs the ffmpeg program, and there is none on PATH (Debian package "
@@ -83,15 +125,57 @@ std::string VideoWriter::Open(const std::string& path, int width, int height, do
   const std::string tag = std::to_string(::getpid());
   tmp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp." + tag + p.extension().string()))
              .string();
-  log_ = (p.parent_path() / ("." + p.stem().string() + ".ffmpeg." + tag + ".log")).string();
+  if (log_fd_ < 0) {
+    std::string tmpl = (fs::temp_directory_path() / "guidesim-ffmpeg-XXXXXX").string();
+    log_fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
+    if (log_fd_ < 0) {
+      return "cannot make a log file for ffmpeg in '" + fs::temp_directory_path().string() +
+             "': " + std::strerror(errno);
+    }
+    ::unlink(tmpl.c_str());
+  }
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
-  const std::string cmd = Quote(ffmpeg) + " -nostdin -hide_banner -loglevel error -y -f rawvideo " +
-                          "-pix_fmt rgb24 -s " + std::to_string(width) + "x" +
-                          std::to_string(height) + " -r " + rate + " -i - " +
-                          Codec(p.extension().string()) + " " + Quote(tmp_) + " 2>" + Quote(log_);
-  pipe_ = ::popen(cmd.c_str(), "w");
-  if (!pipe_) return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+  std::vector<std::string> args = {ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error",
+                                   "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s",
+                                   std::to_string(width) + "x" + std::to_string(height), "-r",
+                                   rate, "-i", "-"};
+  for (std::string& a : Codec(p.extension().string())) args.push_back(std::move(a));
+  args.push_back(tmp_);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+  // ffmpeg reads the frames on its stdin and writes its messages into the log; SIGPIPE,
+  // which guidesim ignores, is back to the default for it.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], 0);
+  posix_spawn_file_actions_adddup2(&actions, log_fd_, 2);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  const int e = ::posix_spawn(&pid_, ffmpeg.c_str(), &actions, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  ::close(fds[0]);
+  if (e != 0) {
+    ::close(fds[1]);
+    pid_ = -1;
+    return "cannot start ffmpeg '" + ffmpeg + "': " + std::strerror(e);
+  }
+  pipe_ = ::fdopen(fds[1], "w");
+  if (!pipe_) {
+    ::close(fds[1]);
+    Wait();
+    return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+  }
   return {};
 }
 
@@ -99,19 +183,29 @@ std::string VideoWriter::Write(const Image& image) {
   if (!pipe_) return "video is not open";
   if (image.width != width_ || image.height != height_) return "video frame of the wrong size";
   if (std::fwrite(image.rgb.data(), 1, image.rgb.size(), pipe_) != image.rgb.size()) {
-    return "ffmpeg stopped taking frames: " + ReadLog(log_);
+    // ffmpeg has gone (or is going): wait for it, so its log is complete, and say why.
+    const std::string write_error = std::strerror(errno);
+    std::fclose(pipe_);
+    pipe_ = nullptr;
+    const int status = Wait();
+    std::remove(tmp_.c_str());
+    const std::string why = ReadLog();
+    return "ffmpeg stopped taking frames for '" + path_ + "': " +
+           (why.empty() ? "ffmpeg " + StatusText(status) + " (" + write_error + ")" : why);
   }
   return {};
 }
 
 std::string VideoWriter::Close() {
   if (!pipe_) return "video is not open";
-  const int status = ::pclose(pipe_);
+  const bool flushed = std::fclose(pipe_) == 0;
   pipe_ = nullptr;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string why = ReadLog(log_);
+  const int status = Wait();
+  if (!flushed || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string why = ReadLog();
     std::remove(tmp_.c_str());
-    return "ffmpeg failed writing '" + path_ + "'" + (why.empty() ? "" : ": " + why);
+    return "ffmpeg failed writing '" + path_ + "': " +
+           (why.empty() ? "ffmpeg " + StatusText(status) : why);
   }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string e = std::strerror(errno);

@@ -1,6 +1,9 @@
 #pragma once
 // Video output through the ffmpeg program: frames are piped to it as raw RGB. The file is
-// written under a temporary name and renamed when ffmpeg succeeds, like the frames.
+// written under a temporary name and renamed when ffmpeg succeeds, like the frames; ffmpeg's
+// messages go to an unlinked temporary file and become the error message when it fails.
+#include <sys/types.h>
+
 #include <cstdio>
 #include <string>
 
@@ -14,6 +17,9 @@ class VideoWriter {
   static bool SupportedExtension(const std::string& path);
   // The ffmpeg program on PATH, or an empty string.
   static std::string FindFfmpeg();
+  // Empty when `path`'s folder exists and is writable (checked before anything starts),
+  // else a message naming the folder.
+  static std::string CheckFolder(const std::string& path);
 
   ~VideoWriter();
   // Starts ffmpeg for frames of width x height at fps. Empty string or an error message.
@@ -23,7 +29,12 @@ class VideoWriter {
   std::string Close();
 
  private:
-  std::string path_, tmp_, log_;
+  // ffmpeg's stderr goes to log_fd_, an unlinked temporary file (nothing to clean up).
+  std::string ReadLog() const;
+  int Wait();  // waits for ffmpeg; its wait status
+  std::string path_, tmp_;
+  int log_fd_ = -1;
+  pid_t pid_ = -1;
   std::FILE* pipe_ = nullptr;
   int width_ = 0, height_ = 0;
 };

@@ -50,9 +50,9 @@ TEST(Cli, UsageMistakesExit2) {
   EXPECT_EQ(Guidesim("render " + kData + "small.yaml --width 8").status, 2);
   EXPECT_EQ(Guidesim("simulate " + kData + "small.yaml --no-such-flag").status, 2);
   const fs::path dir = Scratch("frames_usage");
-  const CmdResult bad = Guidesim("render " + kData + "small.yaml -o " + dir.string() + "/x --frames 3");
+  const CmdResult bad = Guidesim("render " + kData + "small.yaml -o " + dir.string() + "/x --frames 3x");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("--frames: expected A:B"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--frames: expected A:B, A, A: or :B"), std::string::npos) << bad.err;
   const CmdResult range =
       Guidesim("render " + kData + "small.yaml -o " + dir.string() + "/x --frames 2:99");
   EXPECT_EQ(range.status, 2);
@@ -155,11 +155,14 @@ TEST(Cli, RenderWritesFramesDeterministically) {
   }
   // Frames differ over time: the bodies move.
   EXPECT_NE(Slurp(dir / "a" / "frame_00000.png"), Slurp(dir / "a" / "frame_00005.png"));
-  // Nothing but the frames and the manifest is left in the folder.
+  // Nothing but the frames, the manifest and the lock file is left in the folder.
   int files = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "a")) ++files;
+  for (const auto& e : fs::directory_iterator(dir / "a")) {
+    files += e.path().filename() != ".guidesim.lock";
+  }
   EXPECT_EQ(files, 7);
   EXPECT_TRUE(fs::exists(dir / "a" / "manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "a" / ".guidesim.lock"));
 }
 
 TEST(Cli, RenderFrameRangeAndSize) {
@@ -379,9 +382,7 @@ TEST(Cli, VideoThroughFfmpeg) {
     const std::string bytes = Slurp(file);
     ASSERT_GT(bytes.size(), c.offset + c.magic.size()) << c.ext;
     EXPECT_EQ(bytes.substr(c.offset, c.magic.size()), c.magic) << c.ext;
-    int pngs = 0;
-    for (const auto& e : fs::directory_iterator(out)) pngs += e.path().extension() == ".png";
-    EXPECT_EQ(pngs, 0) << c.ext;
+    EXPECT_FALSE(fs::exists(out)) << c.ext;  // --no-frames: no frame folder at all
   }
   // Frames and video together, at an odd size (padded for H.264).
   const CmdResult both = Guidesim("render " + kData + "small.yaml -o " + (dir / "both").string() +
@@ -425,7 +426,7 @@ TEST(Cli, ResumeAndStaleFolders) {
   std::ofstream(dir / "out" / "frame_00004.png", std::ios::binary) << "garbage";
   const CmdResult r = Guidesim(render + " --resume");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("4 kept by --resume"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrote 2 frames, kept 4 by --resume"), std::string::npos) << r.out;
   EXPECT_EQ(Slurp(dir / "out" / "frame_00003.png"), f3);
   EXPECT_EQ(Slurp(dir / "out" / "frame_00004.png"), f4);
   // Another scene in the same folder: refused, then --force.
@@ -452,7 +453,8 @@ TEST(Cli, InterruptLeavesAValidManifest) {
   const int raw = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(raw));
   EXPECT_EQ(WEXITSTATUS(raw), 130) << Slurp(dir / "e");
-  EXPECT_NE(Slurp(dir / "e").find("interrupted after"), std::string::npos) << Slurp(dir / "e");
+  EXPECT_NE(Slurp(dir / "e").find("interrupted (SIGINT) after"), std::string::npos)
+      << Slurp(dir / "e");
   const std::string manifest = Slurp(dir / "out" / "manifest.json");
   ASSERT_FALSE(manifest.empty());
   int listed = 0;
@@ -469,8 +471,10 @@ TEST(Cli, InterruptLeavesAValidManifest) {
   }
   const CmdResult rest = Guidesim(args.substr(1) + " --resume");
   ASSERT_EQ(rest.status, 0) << rest.err;
-  EXPECT_NE(rest.out.find("wrote 601 frames"), std::string::npos) << rest.out;
-  EXPECT_NE(rest.out.find(std::to_string(listed) + " kept by --resume"), std::string::npos)
+  EXPECT_NE(rest.out.find("wrote " + std::to_string(601 - listed) + " frames, kept " +
+                          std::to_string(listed) + " by --resume (frame_00000.png .. "
+                          "frame_00600.png)"),
+            std::string::npos)
       << rest.out << " listed " << listed;
 }
 
@@ -493,7 +497,9 @@ TEST(Cli, FullDiskLeavesNoTruncatedFrame) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
   int pngs = 0;
-  for (const auto& e : fs::directory_iterator(mnt / "out")) {
+  EXPECT_TRUE(fs::exists(mnt / "out"));
+  std::error_code ec;  // (no throw if it is missing: the umount below must run)
+  for (const auto& e : fs::directory_iterator(mnt / "out", ec)) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
     if (e.path().extension() != ".png") continue;
     ++pngs;

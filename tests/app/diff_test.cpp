@@ -210,7 +210,10 @@ TEST(Cli_diff, OutWritesHeatMaps) {
   const fs::path out = f.root / "heat" / "maps";
   const CmdResult r = Guidesim(f.Args() + " --out " + out.string());
   EXPECT_EQ(r.status, 1) << r.err;
-  for (int i = 0; i < 3; ++i) {
+  // Identical frames get no heat map.
+  EXPECT_FALSE(fs::exists(out / Name(0)));
+  EXPECT_FALSE(fs::exists(out / Name(2)));
+  for (int i = 1; i < 2; ++i) {
     Image h;
     ASSERT_EQ(ReadPng((out / Name(i)).string(), &h), "") << i;
     ASSERT_EQ(h.width, kW);

@@ -29,7 +29,8 @@ inline std::string Slurp(const fs::path& p) {
 
 // A fresh, empty folder for one test.
 inline fs::path ScratchDir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / name;
+  // The process id keeps two suites run at once (two build folders) out of each other's way.
+  fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
 #include "io/png.h"
+#include "app/png_forge.h"
 
 namespace guidesim {
 namespace {
@@ -74,6 +78,56 @@ TEST(Png, TruncatedFileIsDetected) {
   std::ofstream(dir / "t.png", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
   Image img;
   EXPECT_NE(ReadPng((dir / "t.png").string(), &img), "");
+}
+
+// A header claiming a huge image is refused before anything is allocated (it used to throw
+// bad_alloc at 1,000,000 x 1,000,000 and take 2.7 GB at 30000 x 30000 before failing).
+TEST(Png, HugeHeaderIsRefusedBeforeAllocating) {
+  const fs::path dir = TempDir("huge");
+  struct Case {
+    std::uint32_t w, h;
+    const char* message;
+  };
+  for (const Case& c : {Case{1000000, 1000000, "1000000x1000000 pixels, more than the limit of 16384 pixels a side"},
+                        Case{30000, 30000, "30000x30000 pixels, more than the limit of 16384 pixels a side"},
+                        Case{16385, 16, "16385x16 pixels, more than the limit of 16384 pixels a side"},
+                        Case{16384, 8192, "16384x8192 pixels, 134217728 pixels, more than the limit of 67108864"}}) {
+    const fs::path p = dir / "huge.png";
+    test::WriteForgedPng(p, c.w, c.h);
+    Image img;
+    const std::string e = ReadPng(p.string(), &img);
+    EXPECT_NE(e.find("cannot read '" + p.string() + "': its header says " + c.message),
+              std::string::npos)
+        << e;
+    EXPECT_EQ(img.rgb.size(), 0u);
+  }
+  // At the limit of a side the header passes, and the missing pixel data is the error.
+  test::WriteForgedPng(dir / "edge.png", 16384, 16);
+  Image img;
+  const std::string e = ReadPng((dir / "edge.png").string(), &img);
+  EXPECT_NE(e, "");
+  EXPECT_EQ(e.find("limit"), std::string::npos) << e;
+}
+
+// A forged header with a wrong CRC is libpng's error, not a crash.
+TEST(Png, ForgedHeaderWithABadCrcFails) {
+  const fs::path dir = TempDir("badcrc");
+  test::WriteForgedPng(dir / "bad.png", 64, 64, /*good_crc=*/false);
+  Image img;
+  EXPECT_NE(ReadPng((dir / "bad.png").string(), &img).find("CRC"), std::string::npos);
+}
+
+// Only regular files are read: a FIFO (which would block), a device or a folder are refused
+// at once with what they are.
+TEST(Png, OnlyRegularFilesAreRead) {
+  const fs::path dir = TempDir("special");
+  ASSERT_EQ(::mkfifo((dir / "fifo.png").c_str(), 0644), 0);
+  Image img;
+  EXPECT_NE(ReadPng((dir / "fifo.png").string(), &img).find("not a regular file (a FIFO)"),
+            std::string::npos);
+  EXPECT_NE(ReadPng("/dev/zero", &img).find("'/dev/zero': not a regular file (a character device)"),
+            std::string::npos);
+  EXPECT_NE(ReadPng(dir.string(), &img).find("not a regular file (a folder)"), std::string::npos);
 }
 
 }  // namespace
