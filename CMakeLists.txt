@@ -27,9 +27,26 @@ endif()
 if(GUIDESIM_WERROR)
   target_compile_options(guidesim_warnings INTERFACE -Werror)
 endif()
+option(GUIDESIM_FUZZ "Build the libFuzzer targets under tests/fuzz (clang only)" OFF)
+# Sanitizers: ASan + UBSan, every UBSan report fatal so that a test fails on it. Clang also
+# checks float-to-int conversions out of range (float-cast-overflow; GCC's -fsanitize=undefined
+# leaves it out, so it is named). CI builds this with clang (scripts/test.sh). Run the sanitized
+# binaries with the options scripts/test.sh exports: LSAN_OPTIONS names tests/lsan.supp, the
+# suppression of libOSMesa's known leak.
+set(GUIDESIM_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow
+  -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer -g1)
+if(GUIDESIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GUIDESIM_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Every library the fuzz targets link is built instrumented for coverage in this folder;
+  # only the fuzz executables link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  set(GUIDESIM_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(GUIDESIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(${GUIDESIM_SANITIZER_FLAGS})
+  add_link_options(${GUIDESIM_SANITIZER_FLAGS})
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -69,4 +86,7 @@ endif()
 if(GUIDESIM_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
+endif()
+if(GUIDESIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

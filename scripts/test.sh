@@ -1,13 +1,53 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds guidesim (Release, warnings as errors) and runs the whole
-# CTest suite. Its exit status is the suite's result.
-#   scripts/test.sh            everything
-#   scripts/test.sh -R scene   only the tests matching a CTest regex (extra args go to ctest)
+# Installs the dependencies, then runs three stages; its exit status is 0 only if all pass:
+#   1. Release build (GCC, warnings as errors) in $BUILD_DIR (default build), the whole CTest suite;
+#   2. sanitized build (clang, ASan + UBSan, -DGUIDESIM_SANITIZE=ON) in $ASAN_BUILD_DIR
+#      (default build-asan), the whole suite again, the guidesim binary the tests run included;
+#   3. each libFuzzer target for $FUZZ_SECONDS (default 60) from the seed corpus (scripts/fuzz.sh,
+#      build folder $FUZZ_BUILD_DIR, default build-fuzz).
+#   scripts/test.sh            everything (CI: bash .ci/run)
+#   scripts/test.sh -R scene   only the tests matching a CTest regex, in stages 1 and 2 (extra
+#                              args go to ctest)
+#   SANITIZE=0 FUZZ_SECONDS=0 scripts/test.sh -R scene    a quick run: stage 1 only
+# Environment: SANITIZE=0 skips stage 2, FUZZ_SECONDS=0 skips stage 3, JOBS=N (default: nproc).
+# Stage 2 exports ASAN_OPTIONS, UBSAN_OPTIONS and LSAN_OPTIONS (suppressions: tests/lsan.supp);
+# to run the sanitized suite by hand, export the same (see sanitizer_env below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 BUILD_DIR=${BUILD_DIR:-build}
+ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGUIDESIM_WERROR=ON >/dev/null
+SANITIZE=${SANITIZE:-1}
+FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+launcher=()
+command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+stage() { echo "== test.sh: $* ($(date -u +%H:%M:%S))"; }
+
+stage "1/3 Release build and suite ($BUILD_DIR)"
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGUIDESIM_WERROR=ON "${launcher[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" "$@"
+
+sanitizer_env() {
+  export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp:print_suppressions=0
+}
+
+if [ "$SANITIZE" != 0 ]; then
+  stage "2/3 sanitized build and suite ($ASAN_BUILD_DIR: clang, ASan + UBSan)"
+  # -O2 without asserts, like the Release build (so the same tests apply), and -g1 for stacks.
+  # Benchmarks off: they measure speed, which a sanitized build does not tell.
+  cmake -S . -B "$ASAN_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
+    -DGUIDESIM_SANITIZE=ON -DGUIDESIM_BENCHMARKS=OFF -DGUIDESIM_WERROR=ON "${launcher[@]}" >/dev/null
+  cmake --build "$ASAN_BUILD_DIR" -j "$JOBS"
+  (sanitizer_env && ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" "$@")
+fi
+
+if [ "$FUZZ_SECONDS" != 0 ]; then
+  stage "3/3 fuzzing, ${FUZZ_SECONDS} s per target"
+  FUZZ_JOBS=$JOBS JOBS_BUILD=$JOBS scripts/fuzz.sh "$FUZZ_SECONDS"
+fi
+stage "all stages passed"

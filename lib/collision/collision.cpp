@@ -483,8 +483,11 @@ struct CollisionWorld::Impl {
       Cells& c = cells[k];
       double count = 1;
       for (int a = 0; a < 3; ++a) {
-        const double l = std::clamp(std::floor(lo[g][a] * inv), -1e6, 1e6);
-        const double h = std::clamp(std::floor(hi[g][a] * inv), -1e6, 1e6);
+        // A non-finite bound (a body that blew up; the world's guard stops it) spans all
+        // cells, so it goes to the large list instead of a cast of NaN to int.
+        const double fl = std::floor(lo[g][a] * inv), fh = std::floor(hi[g][a] * inv);
+        const double l = std::isfinite(fl) ? std::clamp(fl, -1e6, 1e6) : -1e6;
+        const double h = std::isfinite(fh) ? std::clamp(fh, -1e6, 1e6) : 1e6;
         c.lo[a] = static_cast<int>(l);
         c.hi[a] = static_cast<int>(h);
         count *= h - l + 1;

@@ -362,6 +362,32 @@ int XmlNesting(std::string_view xml) {
   return deepest;
 }
 
+// A binary glTF's lengths (its header's total, every chunk's) must stay inside the file:
+// assimp allocates what a chunk header says before it reads (a forged length of 4 GB in a
+// 1.6 KB file made it take 4.6 GB and a minute; found by the mesh fuzzer).
+std::string GlbLayout(const std::string& bytes) {
+  if (bytes.size() < 12 || bytes.compare(0, 4, "glTF") != 0) return "";
+  const std::uint64_t size = bytes.size();
+  const std::uint64_t total = ReadU32(bytes, 8);
+  auto past_end = [&](const char* what, std::uint64_t n) {
+    return "has a binary glTF " + std::string(what) + " of " + std::to_string(n) +
+           " bytes that runs past the end of the file (" + std::to_string(size) + " bytes)";
+  };
+  if (total > size) return past_end("length", total);
+  if (ReadU32(bytes, 4) == 1) {  // glTF 1: one content chunk after a 20-byte header
+    if (size >= 20 && 20 + std::uint64_t{ReadU32(bytes, 12)} > total) {
+      return past_end("content", ReadU32(bytes, 12));
+    }
+    return "";
+  }
+  for (std::uint64_t at = 12; at + 8 <= total;) {  // glTF 2: chunks of (length, type, data)
+    const std::uint64_t length = ReadU32(bytes, static_cast<size_t>(at));
+    if (at + 8 + length > total) return past_end("chunk", length);
+    at += 8 + length;
+  }
+  return "";
+}
+
 // Refuses XML nested too deep; a glTF whose JSON nests too deep, which has too many nodes, or
 // whose node tree is too deep or has a cycle. Other bytes pass (assimp reports its own
 // errors).
@@ -379,6 +405,7 @@ std::string Prescan(const std::string& bytes) {
     }
     return "";
   }
+  if (std::string why = GlbLayout(bytes); !why.empty()) return why;
   std::string_view json;
   if (!GltfJson(bytes, &json)) return "";
   if (!text && bytes.compare(0, 4, "glTF") != 0) return "";

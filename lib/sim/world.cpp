@@ -164,6 +164,7 @@ double World::KineticEnergy(size_t i) const {
 // each checked by the guard (CheckHealth); then the guidance of the next timestep.
 void World::Step(const SubstepObserver& observer) {
   if (!failure_.empty()) return;  // a world that blew up stays where it stopped
+  if (state_.step == 0 && !CheckHealth()) return;  // a state built by hand, not by the loader
   DetectContacts();
   if (!failure_.empty()) return;
   // The actuator forces and torques of this timestep were set by Guide() at its start.

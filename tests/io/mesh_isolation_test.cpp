@@ -74,6 +74,10 @@ TEST(mesh_isolation, FuzzerFindingsNeverTakeTheProcess) {
     std::printf("%s: %.2f s: %s\n", name, o.seconds, o.error.c_str());
     EXPECT_LT(o.seconds, limits.seconds + 2) << name;
   }
+  // The forged glb chunk length (4 GB in a 1.6 KB file) is refused before assimp allocates.
+  EXPECT_EQ(Read(kHostile + "oom-glb-4gb-chunk-length.glb", limits).error,
+            "has a binary glTF chunk of 4143973052 bytes that runs past the end of the file "
+            "(1628 bytes)");
 }
 
 // Each way a reader can fail inside the child, made on purpose.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "collision/collision.h"
 #include "sim/builders.h"
 #include "sim/frames.h"
 #include "sim/world.h"
@@ -26,7 +27,7 @@ TEST(guard, NonFiniteBodyStopsTheWorld) {
   int observed = 0;
   w.Step([&](const State&, const State&) { ++observed; });
   ASSERT_TRUE(w.failed());
-  EXPECT_EQ(w.failure(), "body 'ball' became non-finite at t = 0.002 s");
+  EXPECT_EQ(w.failure(), "body 'ball' became non-finite at t = 0 s");  // checked before the step
   EXPECT_EQ(observed, 0);
   const double t = w.state().time;
   w.Step();  // does nothing more
@@ -87,6 +88,25 @@ TEST(guard, DensePileIsWithinThePairBudget) {
   World w(m);
   for (int i = 0; i < 3; ++i) w.Step();
   EXPECT_FALSE(w.failed()) << w.failure();
+}
+
+// Collision detection itself takes a non-finite pose without undefined behaviour (the sanitized
+// build checks: the hash grid cast NaN bounds to int).
+TEST(guard, CollisionDetectionTakesANonFinitePose) {
+  Model m = EmptyModel(1);
+  m.bodies.push_back(SphereBody("a", 0.1, Vec3(0, 0, 0)));
+  m.bodies.push_back(SphereBody("b", 0.1, Vec3(0.15, 0, 0)));
+  m.bodies.push_back(SphereBody("c", 0.1, Vec3(5, 0, 0)));
+  CollisionWorld collision(m);
+  std::vector<CollisionPose> poses(3);
+  poses[0].position = Vec3(0, 0, 0);
+  poses[1].position = Vec3(0.15, 0, 0);
+  poses[2].position = Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0);
+  std::vector<Contact> contacts;
+  EXPECT_EQ(collision.FindContacts(poses, ContactQuery{}, &contacts), "");
+  ASSERT_FALSE(contacts.empty());  // a and b still touch
+  EXPECT_EQ(contacts[0].body_a, 0);
+  EXPECT_EQ(contacts[0].body_b, 1);
 }
 
 TEST(guard, SoundWorldNeverFails) {
