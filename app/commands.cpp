@@ -16,6 +16,7 @@
 
 #include "app/manifest.h"
 #include "core/atomic_file.h"
+#include "core/regular_file.h"
 #include "core/progress.h"
 #include "io/frame_writer.h"
 #include "io/png.h"
@@ -477,9 +478,9 @@ int RunRender(const RenderArgs& args) {
   Manifest manifest;
   {
     std::string scene_bytes;
-    if (std::string e = ReadRegularFile(args.scene, kMaxSceneBytesToHash, &scene_bytes);
-        !e.empty()) {
-      std::cerr << "guidesim render: error: " << e << "\n";
+    if (std::string why = ReadRegularFile(args.scene, kMaxSceneBytesToHash, &scene_bytes);
+        !why.empty()) {
+      std::cerr << "guidesim render: error: cannot read '" << args.scene << "': " << why << "\n";
       remove_if_made();
       return kExitFailure;
     }
@@ -495,7 +496,10 @@ int RunRender(const RenderArgs& args) {
   std::map<std::string, std::string> existing;  // frames kept by --resume
   if (std::error_code ec; frames_to_folder && fs::exists(fs::status(manifest_path, ec))) {
     std::string text;
-    const std::string read_error = ReadRegularFile(manifest_path.string(), kMaxManifestBytes, &text);
+    std::string read_error = ReadRegularFile(manifest_path.string(), kMaxManifestBytes, &text);
+    if (!read_error.empty()) {
+      read_error = "cannot read '" + manifest_path.string() + "': " + read_error;
+    }
     if (!fs::is_regular_file(fs::status(manifest_path, ec))) {
       // A folder, FIFO or device: neither readable nor replaceable (read without blocking).
       std::cerr << "guidesim render: error: " << read_error

@@ -14,39 +14,6 @@ namespace guidesim {
 namespace {
 std::atomic<unsigned> g_counter{0};
 
-const char* KindOf(mode_t mode) {
-  if (S_ISDIR(mode)) return "a folder";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "a special file";
-}
-
-// open(2) without blocking (a FIFO with no writer would block), then fstat: the descriptor
-// of a regular file, or -1 and *error. *size gets the file's size.
-int OpenRegular(const std::string& path, std::uint64_t* size, std::string* error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    *error = "cannot read '" + path + "': " + std::strerror(errno);
-    return -1;
-  }
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    *error = "cannot read '" + path + "': " + std::strerror(errno);
-    ::close(fd);
-    return -1;
-  }
-  if (!S_ISREG(st.st_mode)) {
-    *error = "cannot read '" + path + "': not a regular file (" + KindOf(st.st_mode) + ")";
-    ::close(fd);
-    return -1;
-  }
-  const int flags = ::fcntl(fd, F_GETFL);
-  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
-  *size = static_cast<std::uint64_t>(st.st_size);
-  return fd;
-}
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
@@ -87,57 +54,6 @@ std::string WriteFileAtomically(const std::string& path, const std::string& byte
     return "cannot write '" + path + "': " + std::strerror(errno);
   }
   return out.Commit();
-}
-
-std::string ReadRegularFile(const std::string& path, std::uint64_t max_bytes,
-                            std::string* bytes) {
-  bytes->clear();
-  std::string error;
-  std::uint64_t size = 0;
-  const int fd = OpenRegular(path, &size, &error);
-  if (fd < 0) return error;
-  auto too_big = [&](std::uint64_t found) {
-    return "cannot read '" + path + "': it is " + std::to_string(found) +
-           " bytes, more than the limit of " + std::to_string(max_bytes);
-  };
-  if (size > max_bytes) {
-    ::close(fd);
-    return too_big(size);
-  }
-  bytes->resize(static_cast<size_t>(size));
-  size_t done = 0;
-  for (;;) {
-    if (done == bytes->size()) {
-      // The file may have grown since fstat: read on, up to the limit.
-      if (bytes->size() > max_bytes) break;
-      bytes->resize(std::min<std::uint64_t>(max_bytes + 1, bytes->size() + 65536));
-    }
-    const ssize_t n = ::read(fd, bytes->data() + done, bytes->size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      error = "cannot read '" + path + "': " + std::strerror(errno);
-      break;
-    }
-    if (n == 0) break;
-    done += static_cast<size_t>(n);
-  }
-  ::close(fd);
-  bytes->resize(done);
-  if (error.empty() && done > max_bytes) error = too_big(done);
-  if (!error.empty()) bytes->clear();
-  return error;
-}
-
-std::FILE* OpenRegularFile(const std::string& path, std::string* error) {
-  std::uint64_t size = 0;
-  const int fd = OpenRegular(path, &size, error);
-  if (fd < 0) return nullptr;
-  std::FILE* f = ::fdopen(fd, "rb");
-  if (!f) {
-    *error = "cannot read '" + path + "': " + std::strerror(errno);
-    ::close(fd);
-  }
-  return f;
 }
 
 FolderLock::~FolderLock() { Release(); }

@@ -32,17 +32,6 @@ class AtomicFile {
 // Writes `bytes` to `path` atomically. Empty string on success, else a message.
 std::string WriteFileAtomically(const std::string& path, const std::string& bytes);
 
-// Reads the whole of `path` into *bytes, only if it is a regular file (symbolic links
-// followed) of at most `max_bytes`: a FIFO, a device such as /dev/zero or a folder is refused
-// at once, without blocking or reading. Empty string on success, else a message naming the
-// file ("cannot read 'x': not a regular file (a FIFO)", "... is N bytes, more than the limit
-// of M").
-std::string ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes);
-
-// Opens `path` for reading only if it is a regular file (without blocking on a FIFO). Returns
-// the stream, or nullptr and *error ("cannot read 'x': ...").
-std::FILE* OpenRegularFile(const std::string& path, std::string* error);
-
 // An exclusive lock on a folder, held until destruction (or the process's end): flock(2) on
 // the file kLockFileName inside it, which stays there (removing it would race with the next
 // holder) and holds the holder's process id, for the message of the one refused.

@@ -2,9 +2,6 @@
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -13,7 +10,6 @@
 #include <assimp/Importer.hpp>
 #include <assimp/MemoryIOWrapper.h>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -30,6 +26,8 @@
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
+
+#include "core/regular_file.h"
 
 namespace guidesim {
 namespace {
@@ -63,66 +61,13 @@ std::string Num(double v) {
 std::string Point(double x, double y, double z) {
   return "[" + Num(x) + ", " + Num(y) + ", " + Num(z) + "]";
 }
-std::string Mib(long long bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 
 // ---- Reading files: regular files only, bounded, never blocking -------------------------
 
-// Reads the regular file at `path` (at most kMaxMeshFileBytes) into `bytes`, or returns why not.
-// Opened non-blocking and checked with fstat on the open descriptor: a FIFO, a device or a
-// directory is refused without a read (no race between a check and the open).
-std::string ReadRegularFile(const std::string& path, std::string* bytes) {
-  bytes->clear();
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    const int e = errno;
-    if (e == ENOENT || e == ENOTDIR) return "no such file";
-    if (e == EACCES) return "permission denied";
-    if (e == EISDIR) return "it is a directory";
-    return std::strerror(e);
-  }
-  struct FdCloser {
-    int fd;
-    ~FdCloser() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) return std::strerror(errno);
-  if (S_ISDIR(st.st_mode)) return "it is a directory";
-  if (!S_ISREG(st.st_mode)) {
-    const char* kind = S_ISFIFO(st.st_mode)   ? "a FIFO"
-                       : S_ISCHR(st.st_mode)  ? "a character device"
-                       : S_ISBLK(st.st_mode)  ? "a block device"
-                       : S_ISSOCK(st.st_mode) ? "a socket"
-                                              : "not a plain file";
-    return std::string("it is not a regular file but ") + kind;
-  }
-  auto too_large = [](long long n) {
-    return "it is too large: " + std::to_string(n) + " bytes, the limit is " +
-           std::to_string(kMaxMeshFileBytes) + " bytes = " + Mib(kMaxMeshFileBytes);
-  };
-  if (st.st_size > kMaxMeshFileBytes) return too_large(st.st_size);
-  // The size fstat gave, then whatever the file grew by since, up to the limit.
-  bytes->resize(static_cast<size_t>(st.st_size));
-  size_t got = 0;
-  char spill[65536];
-  while (true) {
-    const bool full = got == bytes->size();
-    const ssize_t n = full ? ::read(fd, spill, sizeof spill)
-                           : ::read(fd, bytes->data() + got, bytes->size() - got);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return std::strerror(errno);
-    }
-    if (n == 0) break;
-    if (full) {
-      if (bytes->size() + static_cast<size_t>(n) > static_cast<size_t>(kMaxMeshFileBytes)) {
-        return too_large(static_cast<long long>(bytes->size()) + n);
-      }
-      bytes->append(spill, static_cast<size_t>(n));
-    }
-    got += static_cast<size_t>(n);
-  }
-  bytes->resize(got);
-  return "";
+// Reads the regular file at `path` (at most kMaxMeshFileBytes) into `bytes`, or returns why
+// not (core/regular_file.h: a FIFO, a device or a directory is refused without a read).
+std::string ReadMeshInput(const std::string& path, std::string* bytes) {
+  return ReadRegularFile(path, static_cast<std::uint64_t>(kMaxMeshFileBytes), bytes);
 }
 
 // The files assimp opens beside the mesh (glTF buffers, OBJ materials): regular files only,
@@ -147,7 +92,7 @@ class GuardedIOSystem : public Assimp::IOSystem {
       return nullptr;
     }
     std::string bytes;
-    const std::string why = ReadRegularFile(Resolve(file), &bytes);
+    const std::string why = ReadMeshInput(Resolve(file), &bytes);
     if (!why.empty()) {
       Refuse(file, why);
       return nullptr;
@@ -687,9 +632,8 @@ std::string ReadMeshBytes(const std::string& bytes, const std::string& extension
   *out = TriMesh{};
   if (bytes.empty()) return "cannot be read as a mesh (the file is empty)";
   if (static_cast<long long>(bytes.size()) > kMaxMeshFileBytes) {
-    return "cannot be read as a mesh (it is too large: " + std::to_string(bytes.size()) +
-           " bytes, the limit is " + std::to_string(kMaxMeshFileBytes) + " bytes = " +
-           Mib(kMaxMeshFileBytes) + ")";
+    return "cannot be read as a mesh (" +
+           TooLargeReason(bytes.size(), static_cast<std::uint64_t>(kMaxMeshFileBytes)) + ")";
   }
   if (std::string error = Prescan(bytes); !error.empty()) return error;
   // assimp's PLY reader loops forever on a header that never ends (an end_header line).
@@ -774,7 +718,7 @@ std::string FirstLine(const std::string& text) {
 std::string ReadMeshFile(const std::string& path, const Vec3& scale, TriMesh* out) {
   *out = TriMesh{};
   std::string bytes;
-  if (std::string why = ReadRegularFile(path, &bytes); !why.empty()) {
+  if (std::string why = ReadMeshInput(path, &bytes); !why.empty()) {
     return "cannot be read as a mesh (" + why + ")";
   }
   const std::filesystem::path p(path);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/regular_file.h"
 
 namespace guidesim {
 namespace {
@@ -77,7 +78,7 @@ std::string WritePng(const std::string& path, const Image& image, const PngOptio
 std::string ReadPng(const std::string& path, Image* image) {
   std::string error;
   std::FILE* f = OpenRegularFile(path, &error);
-  if (!f) return error;
+  if (!f) return "cannot read '" + path + "': " + error;
   unsigned char sig[8];
   if (std::fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
     std::fclose(f);

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,10 +20,7 @@
 #include <sstream>
 #include <system_error>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
+#include "core/regular_file.h"
 #include "io/mesh.h"
 #include "io/mesh_isolation.h"
 #include "scene/yaml_reader.h"
@@ -1433,58 +1431,11 @@ LoadResult LoadScene(const std::string& path, const LoadOptions& options) {
     return result;
   };
   // Only a regular file of bounded size: a directory, a FIFO (which would block) or a device
-  // such as /dev/zero (which never ends) is refused before reading. O_NONBLOCK keeps open()
-  // itself from waiting for a FIFO's writer.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) {
-    const int err = errno;
-    if (err == ENOENT || err == ENOTDIR) return fail("no such file");
-    if (err == EACCES) return fail("permission denied");
-    return fail(std::generic_category().message(err));
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) return fail(std::generic_category().message(errno));
-  if (S_ISDIR(st.st_mode)) return fail("it is a directory");
-  if (!S_ISREG(st.st_mode)) {
-    const char* kind = S_ISFIFO(st.st_mode)   ? "a FIFO"
-                       : S_ISCHR(st.st_mode)  ? "a character device"
-                       : S_ISBLK(st.st_mode)  ? "a block device"
-                       : S_ISSOCK(st.st_mode) ? "a socket"
-                                              : "a special file";
-    return fail(std::string("it is ") + kind + ", not a regular file");
-  }
-  const long long limit = scene_internal::kMaxSceneBytes;
-  const std::string too_large = "the scene file is larger than the limit of " +
-                                std::to_string(limit / (1024 * 1024)) + " MiB (" +
-                                std::to_string(limit) + " bytes)";
-  if (st.st_size > limit) {
-    result.diagnostics.Error(FileLoc{path, 0, 0},
-                             too_large + ": it has " + std::to_string(st.st_size) + " bytes");
-    return result;
-  }
-  // Back to blocking reads; read at most limit + 1 bytes (the file may be growing).
-  const int flags = ::fcntl(fd, F_GETFL);
-  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  // such as /dev/zero (which never ends) is refused before reading (core/regular_file.h).
   std::string text;
-  text.reserve(static_cast<size_t>(st.st_size));
-  std::vector<char> chunk(64 * 1024);
-  while (static_cast<long long>(text.size()) <= limit) {
-    const ssize_t n = ::read(fd, chunk.data(), chunk.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return fail(std::generic_category().message(errno));
-    }
-    if (n == 0) break;
-    text.append(chunk.data(), static_cast<size_t>(n));
-  }
-  if (static_cast<long long>(text.size()) > limit) {
-    result.diagnostics.Error(FileLoc{path, 0, 0}, too_large);
-    return result;
-  }
+  const std::string why = ReadRegularFile(
+      path, static_cast<std::uint64_t>(scene_internal::kMaxSceneBytes), &text);
+  if (!why.empty()) return fail(why);
   const std::string base_dir = fs::path(path).parent_path().string();
   return LoadFromText(text, path, base_dir, options);
 }

@@ -34,31 +34,13 @@ namespace fs = std::filesystem;
 using test::CmdResult;
 using test::Guidesim;
 using test::kBinary;
+using test::RunIn;
+using test::Scratch;
 using test::Slurp;
 
 const std::string kData = std::string(GUIDESIM_SOURCE_DIR) + "/tests/app/data/";
 
-fs::path Scratch(const std::string& name) {
-  return test::ScratchDir("guidesim_robust_" + std::to_string(::getpid()) + "_" + name);
-}
-
 std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-// Runs guidesim in `cwd`, bounded (60 s, 4 GB of address space) so that a regression cannot
-// take the machine.
-CmdResult RunIn(const fs::path& cwd, const std::string& args, const std::string& env = "") {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string cmd = "cd " + Q(cwd) + " && " + env + " timeout 60 prlimit --as=4000000000 " +
-                          kBinary + " " + args + " >" + Q(out) + " 2>" + Q(err) + " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  CmdResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = Slurp(out);
-  r.err = Slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
 
 // A guidesim process in the background (stdout and stderr into files of `dir`).
 struct Child {
@@ -189,9 +171,11 @@ TEST(CliRobust, ManifestThatIsNotARegularFileIsRefusedAtOnce) {
     const char* kind;
   };
   const std::vector<Case> cases = {
-      {"zero", [](const fs::path& m) { fs::create_symlink("/dev/zero", m); }, "a character device"},
-      {"folder", [](const fs::path& m) { fs::create_directories(m / "x"); }, "a folder"},
-      {"fifo", [](const fs::path& m) { ASSERT_EQ(::mkfifo(m.c_str(), 0644), 0); }, "a FIFO"},
+      {"zero", [](const fs::path& m) { fs::create_symlink("/dev/zero", m); },
+       "it is not a regular file but a character device"},
+      {"folder", [](const fs::path& m) { fs::create_directories(m / "x"); }, "it is a directory"},
+      {"fifo", [](const fs::path& m) { ASSERT_EQ(::mkfifo(m.c_str(), 0644), 0); },
+       "it is not a regular file but a FIFO"},
   };
   for (const Case& c : cases) {
     const fs::path out = dir / c.name;
@@ -201,7 +185,7 @@ TEST(CliRobust, ManifestThatIsNotARegularFileIsRefusedAtOnce) {
       const CmdResult r = RunIn(dir, "render " + kData + "small.yaml -o " + Q(out) + extra);
       EXPECT_EQ(r.status, 1) << c.name << extra << ": " << r.err;
       EXPECT_NE(r.err.find("guidesim render: error: cannot read '" + (out / "manifest.json").string() +
-                           "': not a regular file (" + c.kind + "): remove it, or choose another -o"),
+                           "': " + c.kind + ": remove it, or choose another -o\n"),
                 std::string::npos)
           << c.name << extra << ": " << r.err;
       EXPECT_TRUE(Pngs(out).empty()) << c.name;
@@ -218,7 +202,8 @@ TEST(CliRobust, OversizedManifestIsAnotherShotAndForceReplacesIt) {
   const CmdResult r = RunIn(dir, "render " + kData + "small.yaml -o " + Q(out));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("holds frames of another shot"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("it is 134217729 bytes, more than the limit of 134217728"),
+  EXPECT_NE(r.err.find("; cannot read '" + (out / "manifest.json").string() +
+                       "': it is 134217729 bytes, more than the limit of 134217728 bytes (128 MiB))"),
             std::string::npos)
       << r.err;
   const CmdResult forced = RunIn(dir, "render " + kData + "small.yaml -o " + Q(out) + " --force");

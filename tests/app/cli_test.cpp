@@ -23,9 +23,8 @@ const std::string kData = std::string(GUIDESIM_SOURCE_DIR) + "/tests/app/data/";
 using test::CmdResult;
 using test::Guidesim;
 using test::kBinary;
+using test::Scratch;
 using test::Slurp;
-
-fs::path Scratch(const std::string& name) { return test::ScratchDir("guidesim_cli_" + name); }
 
 TEST(Cli, Version) {
   const CmdResult r = Guidesim("--version");

@@ -24,9 +24,8 @@ namespace fs = std::filesystem;
 using test::CmdResult;
 using test::Guidesim;
 using test::kBinary;
+using test::Scratch;
 using test::Slurp;
-
-fs::path Scratch(const std::string& name) { return test::ScratchDir("guidesim_diff_" + std::to_string(::getpid()) + "_" + name); }
 
 constexpr int kW = 10, kH = 8;  // 80 pixels
 

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "temp_dir.h"
+
 namespace guidesim::test {
 
 namespace fs = std::filesystem;
@@ -27,24 +29,43 @@ inline std::string Slurp(const fs::path& p) {
   return ss.str();
 }
 
-// A fresh, empty folder for one test.
-inline fs::path ScratchDir(const std::string& name) {
-  // The process id keeps two suites run at once (two build folders) out of each other's way.
-  fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+inline std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
-// Runs guidesim with `args` (already shell-quoted where needed), no standard input.
-inline CmdResult Guidesim(const std::string& args) {
+// Where and how Guidesim runs it.
+struct RunOptions {
+  fs::path cwd;     // the working folder (empty: the test's own)
+  std::string env;  // assignments put before the command, e.g. "PATH=/x/bin:$PATH"
+};
+
+// Runs guidesim with `args` (already shell-quoted where needed), no standard input, bounded
+// so that a regression cannot take the machine: at most 60 s, and 4 GB of address space
+// (not in a sanitizer build: AddressSanitizer reserves terabytes of it for its shadow memory).
+inline CmdResult Guidesim(const std::string& args, const RunOptions& options = {}) {
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string bound = "timeout 60 ";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  const std::string bound = "timeout 60 ";
+#else
+  const std::string bound = "timeout 60 prlimit --as=4000000000 ";
+#endif
+#else
+  const std::string bound = "timeout 60 prlimit --as=4000000000 ";
+#endif
   static int counter = 0;
   const fs::path dir = fs::temp_directory_path() / "guidesim_test_io";
   fs::create_directories(dir);
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const fs::path out = dir / ("out" + tag), err = dir / ("err" + tag);
-  const std::string cmd = kBinary + " " + args + " >" + out.string() + " 2>" + err.string() +
-                          " </dev/null";
+  std::string cmd;
+  if (!options.cwd.empty()) cmd = "cd " + ShellQuote(options.cwd.string()) + " && ";
+  if (!options.env.empty()) cmd += options.env + " ";
+  cmd += bound + kBinary + " " + args + " >" + ShellQuote(out.string()) + " 2>" +
+         ShellQuote(err.string()) + " </dev/null";
   const int raw = std::system(cmd.c_str());
   CmdResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -53,6 +74,11 @@ inline CmdResult Guidesim(const std::string& args) {
   fs::remove(out);
   fs::remove(err);
   return r;
+}
+
+// Runs guidesim in `cwd` (bounded as Guidesim), with `env` before the command.
+inline CmdResult RunIn(const fs::path& cwd, const std::string& args, const std::string& env = "") {
+  return Guidesim(args, RunOptions{cwd, env});
 }
 
 }  // namespace guidesim::test

@@ -1,1 +1,2 @@
 guidesim_test(core_test SOURCES diagnostics_test.cpp LIBS guidesim_core)
+guidesim_test(core_regular_file_test SOURCES regular_file_test.cpp LIBS guidesim_core)

@@ -16,35 +16,19 @@
 #include <vector>
 
 #include "io/mesh.h"
+#include "temp_dir.h"
 
 namespace guidesim {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MeshRobustness : public ::testing::Test {
+class MeshRobustness : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("guidesim_mesh_robustness_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   std::string Read(const std::string& path, const Vec3& scale = Vec3::Ones()) {
     mesh_ = TriMesh{};
     return ReadMeshFile(path, scale, &mesh_);
   }
-  fs::path dir_;
   TriMesh mesh_;
 };
 
@@ -258,8 +242,8 @@ TEST_F(MeshRobustness, FileSizeLimitIsChecked) {
     f.seekp(kMaxMeshFileBytes);
     f.put('x');
   }
-  EXPECT_EQ(Read(path), "cannot be read as a mesh (it is too large: 536870913 bytes, the limit "
-                        "is 536870912 bytes = 512 MiB)");
+  EXPECT_EQ(Read(path), "cannot be read as a mesh (it is 536870913 bytes, more than the limit "
+                        "of 536870912 bytes (512 MiB))");
 }
 
 TEST_F(MeshRobustness, NonFiniteAndFarCoordinatesAreNamed) {

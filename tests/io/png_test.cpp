@@ -123,11 +123,13 @@ TEST(Png, OnlyRegularFilesAreRead) {
   const fs::path dir = TempDir("special");
   ASSERT_EQ(::mkfifo((dir / "fifo.png").c_str(), 0644), 0);
   Image img;
-  EXPECT_NE(ReadPng((dir / "fifo.png").string(), &img).find("not a regular file (a FIFO)"),
-            std::string::npos);
-  EXPECT_NE(ReadPng("/dev/zero", &img).find("'/dev/zero': not a regular file (a character device)"),
-            std::string::npos);
-  EXPECT_NE(ReadPng(dir.string(), &img).find("not a regular file (a folder)"), std::string::npos);
+  EXPECT_EQ(ReadPng((dir / "fifo.png").string(), &img),
+            "cannot read '" + (dir / "fifo.png").string() + "': it is not a regular file but a FIFO");
+  EXPECT_EQ(ReadPng("/dev/zero", &img),
+            "cannot read '/dev/zero': it is not a regular file but a character device");
+  EXPECT_EQ(ReadPng(dir.string(), &img), "cannot read '" + dir.string() + "': it is a directory");
+  EXPECT_EQ(ReadPng((dir / "missing.png").string(), &img),
+            "cannot read '" + (dir / "missing.png").string() + "': no such file");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "scene/loader.h"
+#include "scene_text.h"
 #include "sim/frames.h"
 #include "sim/world.h"
 
@@ -39,11 +40,7 @@ std::string Scene(const std::string& follow) {
          "    material: {color: \"#00ff00\", specular: 0}\n";
 }
 
-Model LoadOrDie(const std::string& text) {
-  const LoadResult r = LoadSceneFromString(text, "follow.yaml", "");
-  EXPECT_TRUE(r.model.has_value()) << r.diagnostics.Format();
-  return r.model ? *r.model : Model{};
-}
+Model LoadOrDie(const std::string& text) { return test::LoadModel(text, "", "follow.yaml"); }
 
 // Centroid (x) of the pixels of one pure colour channel: red (0) or green (1); -1 if none.
 double CentroidX(const Image& image, int channel, double* y_out = nullptr) {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "scene/loader.h"
+#include "temp_dir.h"
 
 namespace guidesim {
 namespace {
@@ -18,23 +19,16 @@ namespace fs = std::filesystem;
 
 const std::string kCube = std::string(GUIDESIM_SOURCE_DIR) + "/assets/cube.obj";
 
-class AssetPath : public ::testing::Test {
+class AssetPath : public test::TempDirTest {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("guidesim_asset_path_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    for (const char* d : {"scene", "a1", "a2"}) fs::create_directories(root_ / d);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
+    TempDirTest::SetUp();
+    for (const char* d : {"scene", "a1", "a2"}) fs::create_directories(dir_ / d);
   }
   // A scene in root/scene whose one body uses `file` (line 5, the `mesh` key at column 13,
   // the file value at column 26).
   LoadResult Load(const std::string& file, const std::vector<std::string>& dirs) {
-    const fs::path scene = root_ / "scene" / "s.yaml";
+    const fs::path scene = dir_ / "scene" / "s.yaml";
     std::ofstream(scene) << "guidesim: 1\nduration: 1\nbodies:\n  - name: thing\n"
                             "    shape: {mesh: {file: " + file + ", scale: [1, 1, 1]}}\n";
     LoadOptions options;
@@ -62,28 +56,27 @@ class AssetPath : public ::testing::Test {
     for (const Vec3& v : m.vertices) hi = std::max(hi, v.x());
     return 2 * hi;
   }
-  std::string Dir(const char* d) { return (root_ / d).string(); }
-  fs::path root_;
+  std::string Dir(const char* d) { return (dir_ / d).string(); }
 };
 
 TEST_F(AssetPath, FoundInAnAssetFolder) {
-  Cube(root_ / "a2" / "box.obj", 2);
+  Cube(dir_ / "a2" / "box.obj", 2);
   const LoadResult r = Load("box.obj", {Dir("a1"), Dir("a2")});
   ASSERT_TRUE(r.model) << r.diagnostics.Format();
-  EXPECT_EQ(r.model->bodies[0].shape.mesh.file, (root_ / "a2" / "box.obj").string());
+  EXPECT_EQ(r.model->bodies[0].shape.mesh.file, (dir_ / "a2" / "box.obj").string());
   EXPECT_DOUBLE_EQ(Size(r), 2);
 }
 
 TEST_F(AssetPath, SceneFolderFirstThenAssetFoldersInOrder) {
-  Cube(root_ / "a1" / "box.obj", 3);
-  Cube(root_ / "a2" / "box.obj", 2);
+  Cube(dir_ / "a1" / "box.obj", 3);
+  Cube(dir_ / "a2" / "box.obj", 2);
   LoadResult r = Load("box.obj", {Dir("a1"), Dir("a2")});
   ASSERT_TRUE(r.model) << r.diagnostics.Format();
   EXPECT_DOUBLE_EQ(Size(r), 3);
   r = Load("box.obj", {Dir("a2"), Dir("a1")});
   ASSERT_TRUE(r.model) << r.diagnostics.Format();
   EXPECT_DOUBLE_EQ(Size(r), 2);
-  Cube(root_ / "scene" / "box.obj", 5);
+  Cube(dir_ / "scene" / "box.obj", 5);
   r = Load("box.obj", {Dir("a1"), Dir("a2")});
   ASSERT_TRUE(r.model) << r.diagnostics.Format();
   EXPECT_DOUBLE_EQ(Size(r), 5);
@@ -97,14 +90,14 @@ TEST_F(AssetPath, MissingFileListsEveryPlaceInOrder) {
   EXPECT_EQ(d.loc.line, 5);
   EXPECT_EQ(d.loc.col, 26);
   EXPECT_EQ(d.message, "body 'thing': shape.mesh.file names a file that does not exist: "
-                       "'sub/box.obj' (looked for " + (root_ / "scene/sub/box.obj").string() +
-                           ", " + (root_ / "a2/sub/box.obj").string() + ", " +
-                           (root_ / "a1/sub/box.obj").string() + ")");
+                       "'sub/box.obj' (looked for " + (dir_ / "scene/sub/box.obj").string() +
+                           ", " + (dir_ / "a2/sub/box.obj").string() + ", " +
+                           (dir_ / "a1/sub/box.obj").string() + ")");
 }
 
 TEST_F(AssetPath, AbsolutePathIsUsedAsItIs) {
-  Cube(root_ / "a1" / "box.obj", 2);
-  const std::string abs = (root_ / "a2" / "box.obj").string();
+  Cube(dir_ / "a1" / "box.obj", 2);
+  const std::string abs = (dir_ / "a2" / "box.obj").string();
   const LoadResult r = Load(abs, {Dir("a1")});
   ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
   EXPECT_EQ(r.diagnostics.Items()[0].message,
@@ -113,14 +106,14 @@ TEST_F(AssetPath, AbsolutePathIsUsedAsItIs) {
 }
 
 TEST_F(AssetPath, DirectoryOrFifoIsNamedAtTheMeshKey) {
-  fs::create_directories(root_ / "scene" / "dir.obj");
+  fs::create_directories(dir_ / "scene" / "dir.obj");
   LoadResult r = Load("dir.obj", {});
   ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
   EXPECT_EQ(r.diagnostics.Items()[0].loc.line, 5);
   EXPECT_EQ(r.diagnostics.Items()[0].loc.col, 13);
   EXPECT_EQ(r.diagnostics.Items()[0].message,
             "body 'thing': mesh 'dir.obj' cannot be read as a mesh (it is a directory)");
-  ASSERT_EQ(::mkfifo((root_ / "scene" / "pipe.obj").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir_ / "scene" / "pipe.obj").c_str(), 0600), 0);
   r = Load("pipe.obj", {});  // used to block forever
   ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
   EXPECT_EQ(r.diagnostics.Items()[0].message,

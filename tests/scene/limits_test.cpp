@@ -11,6 +11,7 @@
 
 #include "scene/loader.h"
 #include "scene/model.h"
+#include "scene_text.h"
 
 namespace guidesim {
 namespace {
@@ -21,25 +22,8 @@ LoadResult Load(const std::string& text, const std::string& file = "scene.yaml")
   return LoadSceneFromString(text, file, "", options);
 }
 
-// The 1-based line of the first occurrence of `needle` in `text`.
-int LineOf(const std::string& text, const std::string& needle) {
-  const size_t pos = text.find(needle);
-  EXPECT_NE(pos, std::string::npos) << needle;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-}
-
-// Expects exactly one error, at `line` and (when col > 0) `col`, with exactly `message`.
-void ExpectOneError(const std::string& text, int line, int col, const std::string& message) {
-  const LoadResult r = Load(text);
-  EXPECT_FALSE(r.model.has_value());
-  ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
-  const Diagnostic& d = r.diagnostics.Items()[0];
-  EXPECT_EQ(d.loc.line, line) << r.diagnostics.Format();
-  if (col > 0) {
-    EXPECT_EQ(d.loc.col, col) << r.diagnostics.Format();
-  }
-  EXPECT_EQ(d.message, message);
-}
+using test::ExpectOneError;
+using test::LineOf;
 
 // Expects the scene to load with no warnings.
 void ExpectNoWarnings(const std::string& text) {

@@ -1,6 +1,7 @@
 // Tests of the scene reader: every mistake is reported with its message and position, and a
 // scene using every key of format v1 loads with every value, default and unit conversion.
 #include "scene/loader.h"
+#include "scene_text.h"
 
 #include <gtest/gtest.h>
 
@@ -23,32 +24,8 @@ LoadResult Load(const std::string& text, bool check_supported = false,
   return LoadSceneFromString(text, "scene.yaml", base_dir, options);
 }
 
-// The 1-based line of the first occurrence of `needle` in `text`.
-int LineOf(const std::string& text, const std::string& needle) {
-  const size_t pos = text.find(needle);
-  EXPECT_NE(pos, std::string::npos) << needle;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-}
-
-// Expects exactly one error, at line:col (col 0: not checked), whose message is `message`
-// (exactly) or, when `substring` is set, contains it.
-void ExpectOneError(const std::string& text, int line, int col, const std::string& message,
-                    bool substring = false) {
-  const LoadResult r = Load(text);
-  EXPECT_FALSE(r.model.has_value());
-  ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
-  const Diagnostic& d = r.diagnostics.Items()[0];
-  EXPECT_EQ(d.loc.file, "scene.yaml");
-  EXPECT_EQ(d.loc.line, line) << r.diagnostics.Format();
-  if (col > 0) {
-    EXPECT_EQ(d.loc.col, col) << r.diagnostics.Format();
-  }
-  if (substring) {
-    EXPECT_NE(d.message.find(message), std::string::npos) << r.diagnostics.Format();
-  } else {
-    EXPECT_EQ(d.message, message);
-  }
-}
+using test::ExpectOneError;
+using test::LineOf;
 
 const char* const kHeader = "guidesim: 1\nduration: 2\n";
 

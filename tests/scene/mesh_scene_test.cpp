@@ -8,6 +8,7 @@
 #include <string>
 
 #include "scene/loader.h"
+#include "scene_text.h"
 
 namespace guidesim {
 namespace {
@@ -22,13 +23,7 @@ LoadResult Load(const std::string& text) {
 }
 
 void ExpectOneError(const std::string& text, int line, int col, const std::string& message) {
-  const LoadResult r = Load(text);
-  EXPECT_FALSE(r.model);
-  ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
-  const Diagnostic& d = r.diagnostics.Items()[0];
-  EXPECT_EQ(d.loc.line, line) << r.diagnostics.Format();
-  EXPECT_EQ(d.loc.col, col) << r.diagnostics.Format();
-  EXPECT_EQ(d.message, message);
+  test::ExpectOneError(text, line, col, message, /*substring=*/false, test::kAssetsDir);
 }
 
 const char* const kMeshScene = R"(guidesim: 1

@@ -12,6 +12,8 @@
 
 #include "scene/loader.h"
 #include "scene/yaml_reader.h"
+#include "scene_text.h"
+#include "temp_dir.h"
 
 namespace guidesim {
 namespace {
@@ -22,30 +24,14 @@ using scene_internal::EditDistanceAtMost;
 using scene_internal::EscapeText;
 using scene_internal::IsCleanText;
 
-LoadResult Load(const std::string& text) {
-  LoadOptions options;
-  options.check_supported = false;
-  return LoadSceneFromString(text, "scene.yaml", "", options);
-}
+LoadResult Load(const std::string& text) { return test::LoadText(text); }
 
-// Exactly one error, at line:col, whose message is `message` (or contains it).
+// Exactly one error, at line:col, whose message is `message` (or contains it), with never a
+// raw control byte or invalid UTF-8 in it.
 void ExpectOneError(const std::string& text, int line, int col, const std::string& message,
                     bool substring = false) {
-  SCOPED_TRACE(text.size() < 200 ? text : text.substr(0, 200) + "...");
-  const LoadResult r = Load(text);
-  EXPECT_FALSE(r.model.has_value());
-  ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
-  const Diagnostic& d = r.diagnostics.Items()[0];
-  EXPECT_EQ(d.loc.file, "scene.yaml");
-  EXPECT_EQ(d.loc.line, line) << r.diagnostics.Format();
-  EXPECT_EQ(d.loc.col, col) << r.diagnostics.Format();
-  if (substring) {
-    EXPECT_NE(d.message.find(message), std::string::npos) << r.diagnostics.Format();
-  } else {
-    EXPECT_EQ(d.message, message);
-  }
-  // Never raw control bytes or invalid UTF-8 in a message.
-  EXPECT_TRUE(IsCleanText(d.message)) << d.message;
+  const std::string got = test::ExpectOneError(text, line, col, message, substring);
+  EXPECT_TRUE(IsCleanText(got)) << got;
 }
 
 const char* const kHeader = "guidesim: 1\nduration: 2\n";
@@ -341,24 +327,14 @@ TEST(reader_robustness, BoundedEditDistanceAgreesWithTheFullOne) {
 
 // ---- what the scene file is -----------------------------------------------------------------
 
-class reader_files : public ::testing::Test {
+class reader_files : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("guidesim_reader_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   static void ExpectFileError(const std::string& path, const std::string& message) {
     const LoadResult r = LoadScene(path);
     EXPECT_FALSE(r.model.has_value());
     ASSERT_EQ(r.diagnostics.Total(), 1) << r.diagnostics.Format();
     EXPECT_EQ(r.diagnostics.Format(), path + ": error: " + message + "\n");
   }
-  fs::path dir_;
 };
 
 TEST_F(reader_files, DirectoryIsNotAFile) {
@@ -368,12 +344,12 @@ TEST_F(reader_files, DirectoryIsNotAFile) {
 TEST_F(reader_files, FifoIsRefusedWithoutBlocking) {
   const fs::path fifo = dir_ / "scene.yaml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  ExpectFileError(fifo.string(), "cannot read the scene file: it is a FIFO, not a regular file");
+  ExpectFileError(fifo.string(), "cannot read the scene file: it is not a regular file but a FIFO");
 }
 
 TEST_F(reader_files, DeviceIsRefusedWithoutReading) {
   ExpectFileError("/dev/zero",
-                  "cannot read the scene file: it is a character device, not a regular file");
+                  "cannot read the scene file: it is not a regular file but a character device");
 }
 
 TEST_F(reader_files, MissingFile) {
@@ -386,8 +362,8 @@ TEST_F(reader_files, FileOverTheSizeLimit) {
   std::ofstream(big) << "guidesim: 1\n";
   fs::resize_file(big, 64ull * 1024 * 1024 + 1);  // sparse: no disk space used
   ExpectFileError(big.string(),
-                  "the scene file is larger than the limit of 64 MiB (67108864 bytes): it has "
-                  "67108865 bytes");
+                  "cannot read the scene file: it is 67108865 bytes, more than the limit of "
+                  "67108864 bytes (64 MiB)");
 }
 
 TEST_F(reader_files, EmptyFileIsAnErrorAtLine1) {

@@ -6,17 +6,14 @@
 #include <cstdio>
 
 #include "scene/loader.h"
+#include "scene_text.h"
 #include "sim/run.h"
 #include "sim/world.h"
 
 namespace guidesim {
 namespace {
 
-Model Load(const std::string& yaml) {
-  LoadResult r = LoadSceneFromString(yaml, "scene.yaml", "");
-  EXPECT_TRUE(r.model) << r.diagnostics.Format();
-  return r.model ? *r.model : Model{};
-}
+using test::LoadModel;
 
 // A 2 kg "hammer" (a ball on a bar) guided along a straight 12 m path, hit at t = 1.4 s by a
 // 14 kg ball thrown across its path, which sets it spinning at about 14 rad/s. `sphere_x`
@@ -55,7 +52,7 @@ struct HitFigures {
 };
 
 HitFigures RunHammer(double sphere_x, double aim_x) {
-  const Model m = Load(Hammer(sphere_x, aim_x));
+  const Model m = LoadModel(Hammer(sphere_x, aim_x));
   World w(m);
   HitFigures f;
   f.com_offset = w.info(0).com_local.norm();
@@ -100,7 +97,7 @@ TEST(guidance_trust, OffCentreBodyComesBackLikeACentredOne) {
 // reference orientation: unhit, the off-centre hammer's origin moves exactly as the centred
 // hammer's does (same mass, same path, no torque).
 TEST(guidance_trust, UnhitOffCentreBodyKeepsItsOriginOnThePath) {
-  Model off = Load(Hammer(0.3, 0.86)), centred = Load(Hammer(0.065, 0.63));
+  Model off = LoadModel(Hammer(0.3, 0.86)), centred = LoadModel(Hammer(0.065, 0.63));
   off.bodies.pop_back();  // no ball
   centred.bodies.pop_back();
   World a(off), b(centred);
@@ -120,7 +117,7 @@ TEST(guidance_trust, UnhitOffCentreBodyKeepsItsOriginOnThePath) {
 // stays what it was on arrival, instead of climbing as the sensor "learned" the floor's support
 // (before: the upward force went from 8 N to 28.5 N of the 29.4 N weight in 60 s).
 TEST(guidance_trust, BodyRestingAtItsLastKeyKeepsItsForce) {
-  const Model m = Load(R"(guidesim: 1
+  const Model m = LoadModel(R"(guidesim: 1
 duration: 62
 bodies:
   - name: floor
@@ -160,7 +157,7 @@ bodies:
 // Hovering at its last key, a body touches nothing: its sensor goes on learning, so a steady
 // push that starts after it has arrived is still learned and cancelled.
 TEST(guidance_trust, HoveringAtItsLastKeyStillLearns) {
-  const Model m = Load(R"(guidesim: 1
+  const Model m = LoadModel(R"(guidesim: 1
 duration: 10
 bodies:
   - name: drone

@@ -6,20 +6,15 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "scene/loader.h"
+#include "scene_text.h"
 #include "sim/run.h"
 #include "sim/world.h"
 
 namespace guidesim {
 namespace {
 
-const std::string kAssets = std::string(GUIDESIM_SOURCE_DIR) + "/assets";
-
-Model Load(const std::string& yaml) {
-  LoadResult r = LoadSceneFromString(yaml, "scene.yaml", kAssets);
-  EXPECT_TRUE(r.model) << r.diagnostics.Format();
-  return r.model ? *r.model : Model{};
-}
+// Scenes here resolve their mesh files in the assets folder.
+Model Load(const std::string& yaml) { return test::LoadModel(yaml, test::kAssetsDir); }
 
 // Lowest point of body i's collision hull in world coordinates (unit: m).
 double LowestHullPoint(const World& w, size_t i) {
