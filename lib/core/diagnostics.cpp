@@ -17,6 +17,20 @@ std::string Format(const Diagnostic& d, const char* kind) {
   return out;
 }
 
+// The stored items, one per line, then a line for the `total` beyond them.
+std::string FormatAll(const std::vector<Diagnostic>& items, int total, const char* kind) {
+  std::string out;
+  for (const auto& d : items) {
+    out += Format(d, kind);
+    out += '\n';
+  }
+  if (total > static_cast<int>(items.size())) {
+    out += std::string(kind) + ": " + std::to_string(total - static_cast<int>(items.size())) +
+           " more " + kind + "(s) not shown\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string FormatDiagnostic(const Diagnostic& d) { return Format(d, "error"); }
@@ -28,18 +42,7 @@ void Diagnostics::Error(const FileLoc& loc, std::string message) {
   if (static_cast<int>(items_.size()) < kMaxErrors) items_.push_back({loc, std::move(message)});
 }
 
-std::string Diagnostics::Format() const {
-  std::string out;
-  for (const auto& d : items_) {
-    out += FormatDiagnostic(d);
-    out += '\n';
-  }
-  if (total_ > static_cast<int>(items_.size())) {
-    out += "error: " + std::to_string(total_ - static_cast<int>(items_.size())) +
-           " more error(s) not shown\n";
-  }
-  return out;
-}
+std::string Diagnostics::Format() const { return FormatAll(items_, total_, "error"); }
 
 void Diagnostics::Warning(const FileLoc& loc, std::string message) {
   ++warning_total_;
@@ -49,16 +52,7 @@ void Diagnostics::Warning(const FileLoc& loc, std::string message) {
 }
 
 std::string Diagnostics::FormatWarnings() const {
-  std::string out;
-  for (const auto& d : warnings_) {
-    out += FormatWarning(d);
-    out += '\n';
-  }
-  if (warning_total_ > static_cast<int>(warnings_.size())) {
-    out += "warning: " + std::to_string(warning_total_ - static_cast<int>(warnings_.size())) +
-           " more warning(s) not shown\n";
-  }
-  return out;
+  return FormatAll(warnings_, warning_total_, "warning");
 }
 
 }  // namespace guidesim
