@@ -12,6 +12,7 @@
 #include <string>
 
 #include "io/mesh.h"
+#include "io/mesh_isolation.h"
 
 namespace {
 
@@ -57,7 +58,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::fclose(f);
 
   guidesim::TriMesh mesh;
-  const std::string error = guidesim::ReadMeshFile(path, guidesim::Vec3(1, 1, 1), &mesh);
+  // Through the child process, as the scene loader reads meshes: an abort inside assimp (which
+  // we cannot fix; one in its post-processing is still open) is an error about the file.
+  const std::string error =
+      guidesim::ReadMeshFileIsolated(path, guidesim::Vec3(1, 1, 1), &mesh, {});
   std::remove(path.c_str());
   if (!error.empty()) return 0;
   // ReadMeshFile promises triangles over its own vertices.
