@@ -60,8 +60,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   guidesim::TriMesh mesh;
   // Through the child process, as the scene loader reads meshes: an abort inside assimp (which
   // we cannot fix; one in its post-processing is still open) is an error about the file.
+  // A 5 s budget, under libFuzzer's -timeout=10: an assimp hang is an error too.
+  guidesim::MeshIsolation limits;
+  limits.seconds = 5;
   const std::string error =
-      guidesim::ReadMeshFileIsolated(path, guidesim::Vec3(1, 1, 1), &mesh, {});
+      guidesim::ReadMeshFileIsolated(path, guidesim::Vec3(1, 1, 1), &mesh, limits);
   std::remove(path.c_str());
   if (!error.empty()) return 0;
   // ReadMeshFile promises triangles over its own vertices.
