@@ -66,15 +66,19 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 configure_file(lib/core/version.h.in ${CMAKE_BINARY_DIR}/generated/guidesim/version.h @ONLY)
 
 # lib/ modules, one-way dependencies from top to bottom:
-#   core -> math -> io -> scene -> collision -> control -> sim -> render -> app
+#   core -> math -> snapshot -> io -> scene -> collision -> control -> sim -> cache -> render
+#   -> shot -> app
 add_subdirectory(lib/core)
 add_subdirectory(lib/math)
+add_subdirectory(lib/snapshot)
 add_subdirectory(lib/io)
 add_subdirectory(lib/scene)
 add_subdirectory(lib/collision)
 add_subdirectory(lib/control)
 add_subdirectory(lib/sim)
+add_subdirectory(lib/cache)
 add_subdirectory(lib/render)
+add_subdirectory(lib/shot)
 add_subdirectory(app)
 
 if(GUIDESIM_TESTS)

@@ -14,34 +14,24 @@
 #include <filesystem>
 #include <iostream>
 
-#include "app/manifest.h"
 #include "core/atomic_file.h"
 #include "core/regular_file.h"
 #include "core/progress.h"
-#include "io/frame_writer.h"
 #include "io/png.h"
 #include "io/video.h"
+#include "core/hash.h"
+#include "core/profile.h"
 #include "render/renderer.h"
+#include "shot/shot.h"
 #include "scene/loader.h"
-#include "sim/frames.h"
 #include "sim/mass.h"
-#include "sim/telemetry.h"
-#include "sim/world.h"
 #include "guidesim/version.h"
 
 namespace guidesim {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
-// render hashes the scene file's bytes for the manifest; the file has been loaded already,
-// this only bounds the read should it have grown since.
-constexpr std::uint64_t kMaxSceneBytesToHash = std::uint64_t{256} << 20;  // 256 MiB
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // Loads the scene; prints its warnings to stderr; on errors prints them all to stderr and
 // returns nullopt.
@@ -61,10 +51,6 @@ std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std
   return std::move(r.model);
 }
 
-// Timesteps needed to reach the end of the animation: the first step count whose time is at
-// or past `duration` (the last frame's time is never later than that). Model::StepCount:
-// computed in double and saturated; a loaded model has at most limits::kMaxTimesteps.
-std::int64_t StepCount(const Model& m) { return m.StepCount(); }
 
 const char* ShapeName(ShapeKind k) {
   switch (k) {
@@ -116,23 +102,6 @@ bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
     return false;
   }
   return true;
-}
-
-std::string DefaultOutputFolder(const std::string& name, fs::path* dir) {
-  // Defence in depth (the scene reader checks names too): out/NAME must be a folder inside
-  // out/, so NAME is one plain path component.
-  bool plain = !name.empty() && name != "." && name != "..";
-  for (const char c : name) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) plain = false;
-  }
-  if (!plain) {
-    return "the scene's name '" + name +
-           "' cannot be a folder under out/ (it must be one path component: no '/', '\\' or "
-           "control characters, not '.' or '..'): choose the output folder with -o";
-  }
-  *dir = fs::path("out") / name;
-  return {};
 }
 
 namespace {
@@ -191,65 +160,6 @@ bool ParseOverlays(const std::string& text, std::vector<Overlay>* out, std::stri
   return true;
 }
 
-// Collects the overlays of the current frame: paths (sampled once), targets, trails (one
-// point per frame), forces (arrows of 1 m at max_force) and touching contacts.
-class OverlayBuilder {
- public:
-  explicit OverlayBuilder(const World& world) : world_(world) {
-    const Model& m = world.model();
-    for (size_t i = 0; i < m.bodies.size(); ++i) {
-      const CardinalSpline* path = world.path(i);
-      if (!path) continue;
-      guided_.push_back(i);
-      std::vector<Vec3> line;
-      const double end = path->MaxParam();
-      const int samples = static_cast<int>(std::ceil(end * 32));
-      for (int k = 0; k <= samples; ++k) line.push_back(path->Eval(end * k / samples));
-      data_.paths.push_back(std::move(line));
-    }
-    data_.trails.resize(guided_.size());
-    history_.resize(guided_.size());
-    Step();
-  }
-
-  // After every timestep (so trails start at t = 0 whatever frames are written).
-  void Step() {
-    for (size_t k = 0; k < guided_.size(); ++k) {
-      if (world_.state().bodies[guided_[k]].active) {
-        history_[k].push_back(world_.OriginPosition(guided_[k]));
-      }
-    }
-  }
-
-  const OverlayData& Frame(const std::vector<BodyPose>& poses) {
-    const State& s = world_.state();
-    data_.targets.clear();
-    data_.forces.clear();
-    data_.contacts.clear();
-    for (size_t k = 0; k < guided_.size(); ++k) {
-      const size_t i = guided_[k];
-      if (!s.bodies[i].active) continue;
-      const GuidanceState& g = s.guidance[i];
-      data_.targets.push_back(g.target);
-      data_.trails[k] = history_[k];
-      data_.trails[k].push_back(poses[i].position);
-      const double max_force = world_.model().bodies[i].translation->max_force;
-      data_.forces.push_back({poses[i].position, g.force / max_force});
-    }
-    for (const Contact& c : world_.contacts()) {
-      if (c.separation > 0.005) continue;  // speculative contacts still apart
-      data_.contacts.push_back({0.5 * (c.point_a + c.point_b), 0.25 * c.normal});
-    }
-    return data_;
-  }
-
- private:
-  const World& world_;
-  std::vector<size_t> guided_;
-  std::vector<std::vector<Vec3>> history_;  // per guided body, one point per timestep
-  OverlayData data_;
-};
-
 }  // namespace
 
 int RunCheck(const CheckArgs& args) {
@@ -258,7 +168,7 @@ int RunCheck(const CheckArgs& args) {
   const Model& m = *model;
   std::cout << "scene: " << m.name << " (" << m.file << ") is valid\n";
   std::cout << "duration: " << Num(m.duration) << " s, timestep " << Num(m.timestep) << " s x "
-            << m.substeps << " substeps, " << StepCount(m) << " steps\n";
+            << m.substeps << " substeps, " << m.StepCount() << " steps\n";
   std::cout << "frames: " << m.FrameCount() << " (0:" << m.FrameCount() - 1 << ") at "
             << Num(m.fps) << " fps, " << m.render.width << "x" << m.render.height << ", "
             << m.render.samples << "x multisampling\n";
@@ -294,7 +204,40 @@ int RunCheck(const CheckArgs& args) {
   return kExitOk;
 }
 
+// version + a hash of this binary: a cache made by another build is refused.
+std::string BuildId() {
+  std::string id = std::string("guidesim ") + kVersion;
+  std::string exe;
+  if (ReadRegularFile("/proc/self/exe", std::uint64_t{1} << 30, &exe).ok()) {
+    id += " binary fnv1a64:" + HashHex(Fnv1a64(exe.data(), exe.size()));
+  }
+  return id;
+}
+
+namespace {
+void PrintProfile(const char* command, const StepProfile& profile) {
+  std::fflush(stdout);
+  std::cout << "profile (" << command << "): wall time per phase; encode and write run on "
+            << "the writer's threads, beside the others\n"
+            << FormatProfile(profile);
+}
+}  // namespace
+
 int RunSimulate(const SimulateArgs& args) {
+  if (args.resume && args.cache.empty()) {
+    std::cerr << "guidesim simulate: error: --resume needs --cache (it continues a cache)\n";
+    return kExitUsage;
+  }
+  if (args.resume && !args.csv.empty()) {
+    std::cerr << "guidesim simulate: error: --csv cannot go with --resume (the CSV would hold "
+                 "only the resumed steps): write it with a run of its own\n";
+    return kExitUsage;
+  }
+  if (args.checkpoint_every < 0) {
+    std::cerr << "guidesim simulate: error: --checkpoint-every: expected 0 (none) or a number "
+                 "of frames, got " << args.checkpoint_every << "\n";
+    return kExitUsage;
+  }
   const std::optional<Model> model = LoadOrReport(args.scene, args.assets);
   if (!model) return kExitUsage;
   if (!args.csv.empty()) {
@@ -306,83 +249,58 @@ int RunSimulate(const SimulateArgs& args) {
   }
   // Ctrl-C or SIGTERM stops after the current step and removes the CSV's temporary file.
   StopSignals stop_signals;
-  std::optional<AtomicFile> csv;
-  if (!args.csv.empty()) {
-    csv.emplace(args.csv);
-    if (std::string e = csv->Open(); !e.empty()) {
-      std::cerr << "guidesim: error: " << e << "\n";
-      return kExitFailure;
-    }
+  StepProfile profile;
+  SimulateShotOptions o;
+  o.scene_path = args.scene;
+  o.csv = args.csv;
+  o.cache = args.cache;
+  o.checkpoint_every = args.checkpoint_every;
+  o.resume = args.resume;
+  o.build_id = BuildId();
+  o.progress = !args.quiet && Progress::StderrIsTerminal();
+  o.profile = args.profile ? &profile : nullptr;
+  o.stop = []() { return g_signal.load(); };
+  const ShotResult r = SimulateShot(*model, o);
+  const long long done = r.steps_done, steps = r.steps;
+  std::string kept;
+  if (!args.cache.empty()) {
+    kept = "; '" + args.cache + "' holds the frames made so far: continue it with --resume";
   }
-  World world(*model);
-  std::string rows;
-  auto flush_rows = [&]() -> bool {
-    if (!csv) return true;
-    const bool ok = std::fwrite(rows.data(), 1, rows.size(), csv->file()) == rows.size();
-    rows.clear();
-    return ok;
-  };
-  if (csv) {
-    rows = TelemetryHeader();
-    rows += '\n';
-    AppendTelemetryRows(world, &rows);
-  }
-  const std::int64_t steps = StepCount(*model);
-  Progress progress(static_cast<long>(steps), "steps", !args.quiet && Progress::StderrIsTerminal());
-  const auto t0 = Clock::now();
-  std::int64_t done = 0;
-  for (; done < steps && g_signal == 0; ++done) {
-    world.Step();
-    if (world.failed()) break;  // the guard: no row of the broken state
-    progress.Update(static_cast<long>(done + 1));
-    if (csv) {
-      AppendTelemetryRows(world, &rows);
-      if (rows.size() > (1u << 20) && !flush_rows()) break;
-    }
-  }
-  const double wall = SecondsSince(t0);
-  progress.Finish();
-  if (const int sig = g_signal; sig != 0) {
-    csv.reset();  // removes the temporary file: no partial CSV is left
-    std::fprintf(stderr, "guidesim simulate: interrupted (%s) after %lld of %lld steps%s\n",
-                 SignalName(sig), static_cast<long long>(done), static_cast<long long>(steps),
-                 args.csv.empty() ? "" : ("; '" + args.csv + "' not written").c_str());
-    return 128 + sig;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
-  }
-  if (world.failed()) {
-    // The guard: the rows so far are of sound states, and they show the way to the blow-up.
-    std::string kept;
-    if (csv) {
-      const bool written = flush_rows() && csv->Commit().empty();
-      kept = written ? "; '" + args.csv + "' holds the steps before it"
-                     : "; '" + args.csv + "' could not be written either";
-    }
-    std::fprintf(stderr, "guidesim simulate: error: %s (after %lld of %lld steps%s)\n",
-                 world.failure().c_str(), static_cast<long long>(done),
-                 static_cast<long long>(steps), kept.c_str());
-    return kExitFailure;
-  }
-  if (csv) {
-    if (!flush_rows()) {
-      std::cerr << "guidesim: error: cannot write '" << args.csv << "': " << std::strerror(errno)
-                << "\n";
-      return kExitFailure;
-    }
-    if (std::string e = csv->Commit(); !e.empty()) {
-      std::cerr << "guidesim: error: " << e << "\n";
-      return kExitFailure;
-    }
+  switch (r.exit) {
+    case ShotExit::kInterrupted:
+      std::fprintf(stderr, "guidesim simulate: interrupted (%s) after %lld of %lld steps%s%s\n",
+                   SignalName(r.signal), done, steps,
+                   args.csv.empty() ? "" : ("; '" + args.csv + "' not written").c_str(),
+                   kept.c_str());
+      return 128 + r.signal;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
+    case ShotExit::kFailure:
+    case ShotExit::kUsage:
+      if (r.world_failed) {
+        // The guard: the rows so far are of sound states, and they show the way to the blow-up.
+        std::fprintf(stderr, "guidesim simulate: error: %s (after %lld of %lld steps%s%s)\n",
+                     r.error.c_str(), done, steps, r.note.empty() ? "" : ("; " + r.note).c_str(),
+                     kept.c_str());
+      } else {
+        std::cerr << "guidesim: error: " << r.error << "\n";
+      }
+      return r.exit == ShotExit::kUsage ? kExitUsage : kExitFailure;
+    case ShotExit::kOk:
+      break;
   }
   // The summary line every run ends with; --stats adds its line last.
-  std::printf("simulated %lld steps (%.3g s of animation) in %.2f s (%.1f steps/s)\n",
-              static_cast<long long>(steps), world.state().time, wall,
-              wall > 0 ? static_cast<double>(steps) / wall : 0.0);
+  const double wall = r.wall;
+  std::printf("simulated %lld steps (%.3g s of animation) in %.2f s (%.1f steps/s)%s\n", done,
+              r.time, wall, wall > 0 ? static_cast<double>(done) / wall : 0.0,
+              r.resumed_from >= 0
+                  ? (", resumed at frame " + std::to_string(r.resumed_from)).c_str()
+                  : "");
+  if (!args.cache.empty()) std::printf("wrote the simulation cache %s\n", args.cache.c_str());
+  if (args.profile) PrintProfile("simulate", profile);
   if (args.stats) {
     char line[256];
     std::snprintf(line, sizeof line, "stats: steps=%lld wall_s=%.6f ms_per_step=%.6f contacts_max=%d",
-                  static_cast<long long>(steps), wall,
-                  steps > 0 ? 1000.0 * wall / static_cast<double>(steps) : 0.0,
-                  world.state().contacts_max);
+                  done, wall, done > 0 ? 1000.0 * wall / static_cast<double>(done) : 0.0,
+                  r.contacts_max);
     std::fflush(stdout);
     std::cout << line << "\n";
   }
@@ -410,256 +328,72 @@ int RunRender(const RenderArgs& args) {
     std::cerr << "guidesim render: error: --no-frames needs --video (it would write nothing)\n";
     return kExitUsage;
   }
-  RenderOptions options = RenderOptions::FromModel(m);
-  if (args.width) options.width = *args.width;
-  if (args.height) options.height = *args.height;
-  if (args.samples) options.samples = *args.samples;
+  RenderShotOptions o;
+  o.render = RenderOptions::FromModel(m);
+  if (args.width) o.render.width = *args.width;
+  if (args.height) o.render.height = *args.height;
+  if (args.samples) o.render.samples = *args.samples;
   if (args.overlay) {
     std::string error;
-    if (!ParseOverlays(*args.overlay, &options.overlays, &error)) {
+    if (!ParseOverlays(*args.overlay, &o.render.overlays, &error)) {
       std::cerr << "guidesim render: error: " << error << "\n";
       return kExitUsage;
     }
   }
-
-  // The output folder must exist and be writable before any work is done; with --no-frames
-  // nothing goes into it, and it is not made.
-  fs::path dir(args.output);
-  if (args.output.empty()) {
-    if (std::string e = DefaultOutputFolder(m.name, &dir); !e.empty()) {
-      std::cerr << "guidesim render: error: " << e << "\n";
-      return kExitUsage;
-    }
-  }
-  if (!args.video.empty()) {
-    if (std::string e = VideoWriter::CheckFolder(args.video); !e.empty()) {
-      std::cerr << "guidesim render: error: " << e << "\n";
-      return kExitFailure;
-    }
-  }
-  const bool frames_to_folder = !args.no_frames;
-  FolderLock lock;  // one render at a time in a folder
-  fs::path made;    // the topmost folder this run creates (empty: dir existed)
-  if (frames_to_folder) {
-    std::error_code ec;
-    for (fs::path p = dir; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
-      made = p;
-      if (p == p.parent_path()) break;
-    }
-    fs::create_directories(dir, ec);
-    if (ec) {
-      std::cerr << "guidesim render: error: cannot create output folder '" << dir.string()
-                << "': " << ec.message() << "\n";
-      return kExitFailure;
-    }
-    AtomicFile probe((dir / ".guidesim-write-test").string());
-    if (std::string e = probe.Open(); !e.empty()) {
-      std::cerr << "guidesim render: error: output folder '" << dir.string()
-                << "' is not writable: " << e << "\n";
-      return kExitFailure;
-    }
-    if (std::string e = lock.Acquire(dir.string()); !e.empty()) {
-      std::cerr << "guidesim render: error: " << e << "\n";
-      return kExitFailure;
-    }
-  }
-  // Nothing was written: remove the folders this run made.
-  auto remove_if_made = [&]() {
-    if (made.empty()) return;
-    lock.Release(/*remove_file=*/true);
-    for (fs::path p = dir;; p = p.parent_path()) {
-      std::error_code ec;
-      fs::remove(p, ec);  // only if empty
-      if (p == made || p.empty() || p == p.parent_path()) break;
-    }
-  };
-
-  // The folder's manifest: what shot its frames belong to.
-  Manifest manifest;
-  {
-    std::string scene_bytes;
-    if (std::string why = ReadRegularFile(args.scene, kMaxSceneBytesToHash, &scene_bytes);
-        !why.empty()) {
-      std::cerr << "guidesim render: error: cannot read '" << args.scene << "': " << why << "\n";
-      remove_if_made();
-      return kExitFailure;
-    }
-    manifest.version = kVersion;
-    manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
-    manifest.fps = m.fps;
-    manifest.width = options.width;
-    manifest.height = options.height;
-    manifest.samples = options.samples;
-    manifest.frame_count = m.FrameCount();
-  }
-  const fs::path manifest_path = dir / "manifest.json";
-  std::map<std::string, std::string> existing;  // frames kept by --resume
-  if (std::error_code ec; frames_to_folder && fs::exists(fs::status(manifest_path, ec))) {
-    std::string text;
-    std::string read_error = ReadRegularFile(manifest_path.string(), kMaxManifestBytes, &text);
-    if (!read_error.empty()) {
-      read_error = "cannot read '" + manifest_path.string() + "': " + read_error;
-    }
-    if (!fs::is_regular_file(fs::status(manifest_path, ec))) {
-      // A folder, FIFO or device: neither readable nor replaceable (read without blocking).
-      std::cerr << "guidesim render: error: " << read_error
-                << ": remove it, or choose another -o\n";
-      return kExitFailure;
-    }
-    Manifest old;
-    std::string why = read_error;
-    const bool parsed = read_error.empty() && Manifest::FromJson(text, &old, &why);
-    if ((!parsed || !old.SameShot(manifest)) && !args.force) {
-      std::cerr << "guidesim render: error: output folder '" << dir.string()
-                << "' holds frames of another shot (different scene, guidesim version, fps, "
-                   "size or samples"
-                << (parsed ? "" : "; " + why)
-                << "): use --force to overwrite it, or choose another -o\n";
-      return kExitFailure;
-    }
-    if (parsed && old.SameShot(manifest) && args.resume && args.video.empty()) {
-      existing = old.frames;
-    }
-  }
-  auto write_manifest = [&]() { return WriteFileAtomically(manifest_path.string(), manifest.ToJson()); };
-
-  std::string error;
-  VideoWriter video;
-  if (!args.video.empty()) {
-    error = video.Open(args.video, options.width, options.height, m.fps);
-    if (!error.empty()) {
-      std::cerr << "guidesim render: error: " << error << "\n";
-      remove_if_made();
-      return kExitFailure;
-    }
-  }
-  std::unique_ptr<Renderer> renderer = Renderer::Create(m, options, &error);
-  if (!renderer) {
-    std::cerr << "guidesim render: error: " << error << "\n";
-    remove_if_made();
-    return kExitFailure;
-  }
-  World world(m);
-  OverlayBuilder overlay(world);
-  Image image;
-  int written = 0;  // frames rendered (into PNG files, the video or both) by this run
-  int kept = 0;     // frames kept by --resume
-  Progress progress(last - first + 1, "frames", !args.quiet && Progress::StderrIsTerminal());
-  const auto t0 = Clock::now();
-  // Simulation and rendering here; encoding and writing on the writer's threads, overlapping.
-  FrameWriter writer(args.encode_threads);
-  // The manifest lists only frames whole on disk: those the writer has finished.
-  std::map<std::string, std::string> submitted;  // file name -> state hash, being written
-  auto collect_written = [&]() {
-    for (const std::string& path : writer.TakeWritten()) {
-      const std::string name = fs::path(path).filename().string();
-      if (auto it = submitted.find(name); it != submitted.end()) {
-        manifest.frames[name] = it->second;
-        submitted.erase(it);
-      }
-    }
-  };
+  o.scene_path = args.scene;
+  o.output = args.output;
+  o.first = first;
+  o.last = last;
+  o.video = args.video;
+  o.no_frames = args.no_frames;
+  o.encode_threads = args.encode_threads;
+  o.resume = args.resume;
+  o.force = args.force;
+  o.cache = args.cache;
+  if (!args.cache.empty()) o.build_id = BuildId();
+  o.progress = !args.quiet && Progress::StderrIsTerminal();
+  StepProfile profile;
+  o.profile = args.profile ? &profile : nullptr;
   std::optional<StopSignals> stop_signals(std::in_place);  // Ctrl-C, SIGTERM
-  const bool ok = RunFrames(world, first, last, [&](int i, const std::vector<BodyPose>& poses) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", i);
-    const std::string state_hash = HashHex(HashPoses(poses));
-    if (auto it = existing.find(name); it != existing.end() && it->second == state_hash) {
-      Image old;  // --resume: the file must be a valid PNG of the right size
-      if (ReadPng((dir / name).string(), &old).empty() && old.width == options.width &&
-          old.height == options.height) {
-        manifest.frames[name] = state_hash;
-        renderer->AdvanceCamera(poses);  // a smoothed follow camera sees every frame
-        ++kept;
-        progress.Update(written + kept);
-        return g_signal == 0;
-      }
-    }
-    if (!options.overlays.empty()) renderer->SetOverlay(overlay.Frame(poses));
-    if (!renderer->Render(poses, &image, &error)) return false;
-    if (!args.video.empty()) {
-      error = video.Write(image);
-      if (!error.empty()) return false;
-    }
-    // Moved, not copied: the renderer makes a new buffer for the next frame.
-    if (frames_to_folder) {
-      submitted[name] = state_hash;
-      if (!writer.Submit((dir / name).string(), std::move(image))) return false;
-    }
-    ++written;
-    progress.Update(written + kept);
-    if (frames_to_folder && written % 25 == 0) {
-      collect_written();
-      error = write_manifest();
-      if (!error.empty()) return false;
-    }
-    return g_signal == 0;  // Ctrl-C or SIGTERM: stop after this frame
-  }, [&](const World&) {
-    if (!options.overlays.empty()) overlay.Step();
-    return true;
-  }, [&](int, const std::vector<BodyPose>& poses) {
-    renderer->AdvanceCamera(poses);  // frames before --frames A: the camera still moves
-  });
-  const int stop_signal = g_signal;
+  o.stop = []() { return g_signal.load(); };
+  const ShotResult r = RenderShot(m, o);
   stop_signals.reset();
-  const bool interrupted = stop_signal != 0;
-  // Errors: of the frames (rendering, the video, a PNG), then of the manifest.
-  std::string frame_error = writer.Finish();
-  if (frame_error.empty() && !ok && !interrupted) frame_error = error;
-  // The guard stopped the world: the frames before the blow-up are sound and kept.
-  if (frame_error.empty() && world.failed()) frame_error = world.failure();
-  collect_written();
-  std::string manifest_error;
-  if (frames_to_folder) {
-    if (!manifest.frames.empty()) {
-      // Also after a failed write (a full disk): the frames that are whole stay usable.
-      manifest_error = write_manifest();
-    } else {
-      remove_if_made();  // nothing in it: leave no folder or manifest behind
-    }
+  const std::string manifest_path = (r.dir / "manifest.json").string();
+  switch (r.exit) {
+    case ShotExit::kUsage:
+    case ShotExit::kFailure:
+      std::cerr << "guidesim render: error: " << r.error << "\n";
+      if (!r.note.empty()) std::cerr << "guidesim render: " << r.note << "\n";
+      return r.exit == ShotExit::kUsage ? kExitUsage : kExitFailure;
+    case ShotExit::kInterrupted:
+      if (r.listed > 0) {
+        std::fprintf(stderr,
+                     "guidesim render: interrupted (%s) after %d frames (%d written, %d kept by "
+                     "--resume); %s is valid: rerun with --resume to go on\n",
+                     SignalName(r.signal), r.written + r.kept, r.written, r.kept,
+                     manifest_path.c_str());
+      } else {
+        std::fprintf(stderr, "guidesim render: interrupted (%s) after %d frames%s\n",
+                     SignalName(r.signal), r.written + r.kept,
+                     !args.no_frames ? ": no frame was written" : "; no video was written");
+      }
+      return 128 + r.signal;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
+    case ShotExit::kOk:
+      break;
   }
-  if (ok && frame_error.empty() && manifest_error.empty() && !args.video.empty() && !interrupted) {
-    frame_error = video.Close();
-  }
-  progress.Finish();
-  const int listed = static_cast<int>(manifest.frames.size());
-  if (!frame_error.empty() || !manifest_error.empty()) {
-    if (!frame_error.empty()) std::cerr << "guidesim render: error: " << frame_error << "\n";
-    if (!manifest_error.empty()) {
-      std::cerr << "guidesim render: error: " << manifest_error << " (the list of the " << listed
-                << " frames written whole is lost: --resume will redo them)\n";
-    } else if (listed > 0) {
-      std::cerr << "guidesim render: " << manifest_path.string() << " lists the " << listed
-                << " frames written whole: rerun with --resume to go on\n";
-    }
-    return kExitFailure;
-  }
-  if (interrupted) {
-    if (listed > 0) {
-      std::fprintf(stderr,
-                   "guidesim render: interrupted (%s) after %d frames (%d written, %d kept by "
-                   "--resume); %s is valid: rerun with --resume to go on\n",
-                   SignalName(stop_signal), written + kept, written, kept,
-                   manifest_path.string().c_str());
-    } else {
-      std::fprintf(stderr, "guidesim render: interrupted (%s) after %d frames%s\n",
-                   SignalName(stop_signal), written + kept,
-                   frames_to_folder ? ": no frame was written" : "; no video was written");
-    }
-    return 128 + stop_signal;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
-  }
-  const double wall = SecondsSince(t0);
-  const double fps = wall > 0 ? written / wall : 0.0;
+  if (!r.note.empty()) std::cerr << "guidesim render: " << r.note << "\n";
+  const double fps = r.wall > 0 ? r.written / r.wall : 0.0;
   if (args.no_frames) {
-    std::printf("wrote %s (%d frames) in %.2f s (%.2f fps)\n", args.video.c_str(), written, wall,
-                fps);
+    std::printf("wrote %s (%d frames) in %.2f s (%.2f fps)\n", args.video.c_str(), r.written,
+                r.wall, fps);
   } else {
     std::printf("wrote %d frames%s (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
                 "(%.2f fps)\n",
-                written, kept ? (", kept " + std::to_string(kept) + " by --resume").c_str() : "",
-                first, last, dir.string().c_str(), args.video.empty() ? "" : " and ",
-                args.video.c_str(), wall, fps);
+                r.written, r.kept ? (", kept " + std::to_string(r.kept) + " by --resume").c_str() : "",
+                first, last, r.dir.string().c_str(), args.video.empty() ? "" : " and ",
+                args.video.c_str(), r.wall, fps);
   }
+  if (args.profile) PrintProfile("render", profile);
   return kExitOk;
 }
 

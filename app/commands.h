@@ -6,15 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "shot/manifest.h"
+#include "shot/shot.h"
+
 namespace guidesim {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;  // runtime failure (unwritable output, GL error, ...)
 inline constexpr int kExitUsage = 2;    // bad input: scene errors, usage mistakes
-
-// An output folder's manifest.json is read only up to this size (one entry is about 70
-// bytes: room for the most frames a scene may have, limits::kMaxFrames = 1,000,000).
-inline constexpr std::uint64_t kMaxManifestBytes = std::uint64_t{128} << 20;  // 128 MiB
 
 struct CheckArgs {
   std::string scene;
@@ -25,6 +24,10 @@ struct SimulateArgs {
   std::string scene;
   std::vector<std::string> assets;  // --assets folders, searched for mesh files
   std::string csv;
+  std::string cache;             // write the simulation cache (cache/cache.h)
+  int checkpoint_every = 25;     // frames between the cache's State checkpoints; 0: none
+  bool resume = false;           // continue the cache from its last checkpoint
+  bool profile = false;          // print the per-phase times
   bool stats = false;
   bool quiet = false;            // no progress bar
 };
@@ -42,15 +45,16 @@ struct RenderArgs {
   bool no_frames = false;        // with --video: no PNG files
   bool resume = false;           // keep the frames that match the folder's manifest
   bool force = false;            // overwrite a folder made by another shot
+  std::string cache;             // render from this simulation cache, not by simulating
+  bool profile = false;          // print the per-phase times
 };
 
 // `--frames` text: "A:B" (inclusive), "A" (that frame only), "A:" (A to the last frame) or
 // ":B" (0 to B), within [0, count). False and *error (the message) otherwise.
 bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
                      std::string* error);
-// render's folder when -o is not given: out/NAME. Empty string, or the error message when
-// NAME is not one plain path component (out/NAME would not be inside out/).
-std::string DefaultOutputFolder(const std::string& name, std::filesystem::path* dir);
+// The identity of this build for the simulation cache: the version and a hash of the binary.
+std::string BuildId();
 
 int RunCheck(const CheckArgs& args);
 int RunSimulate(const SimulateArgs& args);

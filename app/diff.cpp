@@ -5,15 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <system_error>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "app/commands.h"
 #include "core/atomic_file.h"
+#include "core/status.h"
 #include "io/image_diff.h"
 #include "io/png.h"
 
@@ -23,31 +23,39 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-enum class Status { kOk, kFail, kSizeMismatch, kUnreadable };
+enum class FrameStatus { kOk, kFail, kSizeMismatch, kUnreadable };
 
-const char* StatusName(Status s) {
+const char* StatusName(FrameStatus s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kFail: return "FAIL";
-    case Status::kSizeMismatch: return "SIZE";
-    case Status::kUnreadable: return "UNREADABLE";
+    case FrameStatus::kOk:
+      return "ok";
+    case FrameStatus::kFail:
+      return "FAIL";
+    case FrameStatus::kSizeMismatch:
+      return "SIZE";
+    case FrameStatus::kUnreadable:
+      return "UNREADABLE";
   }
   return "?";
 }
 
-const char* StatusJson(Status s) {
+const char* StatusJson(FrameStatus s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kFail: return "fail";
-    case Status::kSizeMismatch: return "size_mismatch";
-    case Status::kUnreadable: return "unreadable";
+    case FrameStatus::kOk:
+      return "ok";
+    case FrameStatus::kFail:
+      return "fail";
+    case FrameStatus::kSizeMismatch:
+      return "size_mismatch";
+    case FrameStatus::kUnreadable:
+      return "unreadable";
   }
   return "?";
 }
 
 struct FrameResult {
   std::string name;
-  Status status = Status::kOk;
+  FrameStatus status = FrameStatus::kOk;
   int max_diff = 0;
   std::int64_t differing = 0;
   std::int64_t pixels = 0;
@@ -61,19 +69,19 @@ bool IsFrameName(const std::string& n) {
   return n.size() > 10 && n.rfind("frame_", 0) == 0 && n.compare(n.size() - 4, 4, ".png") == 0;
 }
 
-// Names of the frame_*.png regular files in `dir`, sorted. Empty string or error message.
-std::string ListFrames(const fs::path& dir, std::vector<std::string>* names) {
+// Names of the frame_*.png regular files in `dir`, sorted.
+Status ListFrames(const fs::path& dir, std::vector<std::string>* names) {
   std::error_code ec;
   fs::directory_iterator it(dir, ec), end;
-  if (ec) return "cannot read folder '" + dir.string() + "': " + ec.message();
+  if (ec) return Status::Error("cannot read folder '" + dir.string() + "': " + ec.message());
   for (; it != end; it.increment(ec)) {
-    if (ec) return "cannot read folder '" + dir.string() + "': " + ec.message();
+    if (ec) return Status::Error("cannot read folder '" + dir.string() + "': " + ec.message());
     const std::string n = it->path().filename().string();
     std::error_code ec2;
     if (IsFrameName(n) && it->is_regular_file(ec2)) names->push_back(n);
   }
   std::sort(names->begin(), names->end());
-  return "";
+  return OkStatus();
 }
 
 std::string PsnrText(double p) {
@@ -88,28 +96,33 @@ FrameResult Compare(const std::string& name, const fs::path& ref, const fs::path
   FrameResult r;
   r.name = name;
   Image a, b;
-  std::string err = ReadPng(ref.string(), &a);
-  if (err.empty()) err = ReadPng(cand.string(), &b);
-  if (!err.empty()) {
-    r.status = Status::kUnreadable;
-    r.error = err;
+  Status read = ReadPng(ref.string(), &a);
+  if (read.ok()) read = ReadPng(cand.string(), &b);
+  if (!read.ok()) {
+    r.status = FrameStatus::kUnreadable;
+    r.error = read.message();
     return r;
   }
   r.ref_w = a.width, r.ref_h = a.height, r.new_w = b.width, r.new_h = b.height;
   if (a.width != b.width || a.height != b.height) {
-    r.status = Status::kSizeMismatch;
+    r.status = FrameStatus::kSizeMismatch;
     return r;
   }
-  r.max_diff = MaxChannelDiff(a, b);
-  r.differing = DifferingPixels(a, b, args.max_diff);
-  r.pixels = static_cast<std::int64_t>(a.width) * a.height;
-  r.fraction = DifferingFraction(a, b, args.max_diff);
-  r.psnr = Psnr(a, b);
+  ImageDiff d;
+  if (Status s = CompareImages(a, b, args.max_diff, &d); !s.ok()) {  // sizes checked above
+    r.status = FrameStatus::kSizeMismatch;
+    return r;
+  }
+  r.max_diff = d.max_channel_diff;
+  r.differing = d.differing_pixels;
+  r.pixels = d.pixels;
+  r.fraction = d.differing_fraction;
+  r.psnr = d.psnr;
   const std::optional<double> fraction_limit = FractionLimit(args);
   const bool fraction_ok = !fraction_limit || r.fraction <= *fraction_limit;
   const bool psnr_ok = !args.min_psnr || r.psnr >= *args.min_psnr;
-  r.status = fraction_ok && psnr_ok ? Status::kOk : Status::kFail;
-  if (heat && r.max_diff > 0) *heat = HeatMap(a, b);
+  r.status = fraction_ok && psnr_ok ? FrameStatus::kOk : FrameStatus::kFail;
+  if (heat && r.max_diff > 0 && !HeatMap(a, b, heat).ok()) *heat = Image();  // same sizes
   return r;
 }
 
@@ -117,7 +130,7 @@ json FrameJson(const FrameResult& r) {
   json j;
   j["name"] = r.name;
   j["status"] = StatusJson(r.status);
-  if (r.status == Status::kOk || r.status == Status::kFail) {
+  if (r.status == FrameStatus::kOk || r.status == FrameStatus::kFail) {
     j["max_diff"] = r.max_diff;
     j["differing_pixels"] = r.differing;
     j["pixels"] = r.pixels;
@@ -127,7 +140,7 @@ json FrameJson(const FrameResult& r) {
     } else {
       j["psnr"] = r.psnr;
     }
-  } else if (r.status == Status::kSizeMismatch) {
+  } else if (r.status == FrameStatus::kSizeMismatch) {
     j["ref_size"] = {r.ref_w, r.ref_h};
     j["new_size"] = {r.new_w, r.new_h};
   } else {
@@ -184,10 +197,10 @@ int RunDiff(const DiffArgs& args) {
   std::vector<std::string> names, missing, extra;
   if (ref_dir) {
     std::vector<std::string> rn, nn;
-    std::string err = ListFrames(ref, &rn);
-    if (err.empty()) err = ListFrames(cand, &nn);
-    if (!err.empty()) {
-      std::cerr << "diff: error: " << err << "\n";
+    Status listed = ListFrames(ref, &rn);
+    if (listed.ok()) listed = ListFrames(cand, &nn);
+    if (!listed.ok()) {
+      std::cerr << "diff: error: " << listed.message() << "\n";
       return kExitFailure;
     }
     std::set_intersection(rn.begin(), rn.end(), nn.begin(), nn.end(), std::back_inserter(names));
@@ -217,10 +230,10 @@ int RunDiff(const DiffArgs& args) {
     const fs::path rp = ref_dir ? ref / n : ref, np = ref_dir ? cand / n : cand;
     Image heat;
     FrameResult r = Compare(n, rp, np, args, args.out.empty() ? nullptr : &heat);
-    if (r.status == Status::kUnreadable) {
+    if (r.status == FrameStatus::kUnreadable) {
       row("%-24s %8s %10s %10s  %s\n", n.c_str(), "-", "-", "-", StatusName(r.status));
       std::cerr << "diff: error: " << r.error << "\n";
-    } else if (r.status == Status::kSizeMismatch) {
+    } else if (r.status == FrameStatus::kSizeMismatch) {
       row("%-24s %8s %10s %10s  %s (%dx%d vs %dx%d)\n", n.c_str(), "-", "-", "-",
           StatusName(r.status), r.ref_w, r.ref_h, r.new_w, r.new_h);
     } else {
@@ -229,9 +242,8 @@ int RunDiff(const DiffArgs& args) {
       if (!args.out.empty()) {
         const fs::path map = fs::path(args.out) / n;
         if (r.max_diff > 0) {
-          const std::string err = WritePng(map.string(), heat);
-          if (!err.empty()) {
-            std::cerr << "diff: error: " << err << "\n";
+          if (Status s = WritePng(map.string(), heat); !s.ok()) {
+            std::cerr << "diff: error: " << s.message() << "\n";
             write_failed = true;
           }
         } else if (std::error_code rm; fs::is_regular_file(fs::symlink_status(map, rm))) {
@@ -246,8 +258,8 @@ int RunDiff(const DiffArgs& args) {
 
   int failed = 0, size_mismatches = 0;
   for (const FrameResult& r : results) {
-    if (r.status == Status::kFail || r.status == Status::kUnreadable) ++failed;
-    if (r.status == Status::kSizeMismatch) ++size_mismatches;
+    if (r.status == FrameStatus::kFail || r.status == FrameStatus::kUnreadable) ++failed;
+    if (r.status == FrameStatus::kSizeMismatch) ++size_mismatches;
   }
   const bool nothing = names.empty() && missing.empty() && extra.empty();
   const bool ok = failed == 0 && size_mismatches == 0 && missing.empty() && extra.empty() &&
@@ -271,7 +283,7 @@ int RunDiff(const DiffArgs& args) {
     json sizes = json::array();
     for (const FrameResult& r : results) {
       j["frames"].push_back(FrameJson(r));
-      if (r.status == Status::kSizeMismatch) {
+      if (r.status == FrameStatus::kSizeMismatch) {
         sizes.push_back({{"name", r.name},
                          {"ref_size", {r.ref_w, r.ref_h}},
                          {"new_size", {r.new_w, r.new_h}}});
@@ -283,9 +295,8 @@ int RunDiff(const DiffArgs& args) {
     j["summary"] = {{"compared", names.size()}, {"failed", failed},
                     {"missing", missing.size()}, {"extra", extra.size()},
                     {"size_mismatches", size_mismatches}, {"ok", ok}};
-    const std::string err = WriteFileAtomically(args.json, j.dump(2) + "\n");
-    if (!err.empty()) {
-      std::cerr << "diff: error: " << err << "\n";
+    if (Status s = WriteFileAtomically(args.json, j.dump(2) + "\n"); !s.ok()) {
+      std::cerr << "diff: error: " << s.message() << "\n";
       write_failed = true;
     }
   }

@@ -44,6 +44,16 @@ int main(int argc, char** argv) {
                       "then the folders of GUIDESIM_ASSETS)")
       ->allow_extra_args(false);
   sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
+  sim_cmd->add_option("--cache", sim.cache,
+                      "Write a simulation cache: every frame's snapshot and a State checkpoint "
+                      "every --checkpoint-every frames (docs/cache-format.md)");
+  sim_cmd->add_option("--checkpoint-every", sim.checkpoint_every,
+                      "Frames between the cache's checkpoints (0: none)")
+      ->capture_default_str();
+  sim_cmd->add_flag("--resume", sim.resume,
+                    "With --cache: continue an interrupted cache from its last checkpoint");
+  sim_cmd->add_flag("--profile", sim.profile,
+                    "Print the time of each phase of the step (guide, detect, solve, ...)");
   sim_cmd->add_flag("--stats", sim.stats,
                     "Also print 'stats: steps=N wall_s=X ms_per_step=Y contacts_max=Z', last");
   sim_cmd->add_flag("-q,--quiet", sim.quiet, "No progress bar (it is drawn only on a terminal)");
@@ -60,7 +70,8 @@ int main(int argc, char** argv) {
                          "Output folder (default: out/NAME, NAME the scene's name)");
   render_cmd->add_option("--frames", render.frames,
                          "Frames to write: A:B (inclusive), A (that one), A: (A to the last) or "
-                         ":B (0 to B); the simulation still starts at 0");
+                         ":B (0 to B); the simulation still starts at 0 (or, with --cache, the "
+                         "frames are read from the cache)");
   render_cmd->add_option("--width", render.width, "Frame width in pixels, 16..8192")
       ->check(CLI::Range(16, 8192));
   render_cmd->add_option("--height", render.height, "Frame height in pixels, 16..8192")
@@ -84,6 +95,11 @@ int main(int argc, char** argv) {
                        "Skip frames whose files exist, are valid and match manifest.json");
   render_cmd->add_flag("--force", render.force,
                        "Overwrite an output folder made by another scene, version or settings");
+  render_cmd->add_option("--cache", render.cache,
+                         "Render the frames of a simulation cache (simulate --cache) instead of "
+                         "simulating; frames it lacks are simulated from its last checkpoint");
+  render_cmd->add_flag("--profile", render.profile,
+                       "Print the time of each phase (simulation, snapshot, render, encode, write)");
 
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(

@@ -1,14 +1,20 @@
 #pragma once
-// Collision detection behind guidesim's own types. FCL (0.7) does the broadphase (dynamic
-// AABB tree) and the primitive/convex narrowphase; planes are analytic, and triangle-mesh
-// contacts are computed here from candidate triangles found with FCL's BVH (FCL's own plane
-// and mesh contacts are wrong on this platform: see docs/physics.md). FCL types never leave
-// lib/collision.
+// Collision detection behind guidesim's own types, all computed here: the broadphase is a
+// uniform hash grid over the shapes' world boxes (broadphase.h); static triangle meshes
+// (`collision: mesh`) give their candidate triangles through an AABB tree of their own
+// (mesh_bvh.h); a table by the pair's shape types picks the contact routine (pair_dispatch.h).
+// The narrowphase (narrowphase.cpp) is analytic or SAT-based with clipped manifolds for most
+// pairs of shapes (planes, spheres, capsules, boxes, hulls, mesh triangles); FCL (0.7:
+// GJK/EPA through libccd, fcl_bridge.cpp) only gives the closest points or deepest
+// penetration where it has no routine (a capsule or a cylinder against a box, a hull or
+// another cylinder; a cylinder against a triangle), where SAT would be too slow (big hulls),
+// and where clipping leaves no point. FCL types never leave lib/collision.
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/status.h"
 #include "math/types.h"
 #include "scene/model.h"
 
@@ -44,8 +50,8 @@ struct ContactQuery {
   std::vector<double> margins;
   // Per body: false leaves it out entirely (not spawned yet). Empty: all active.
   std::vector<char> active;
-  // The budget of candidate pairs (shapes whose boxes overlap) is this many per active shape,
-  // plus 4096; 0: no limit. Real piles have about 10 per shape; bodies placed inside each
+  // The budget of candidate pairs (shapes whose boxes overlap) is this many per active shape
+  // (every plane counts, active or not), plus 4096; 0: no limit. Real piles have about 10 per shape; bodies placed inside each
   // other have up to one per other shape, and the work grows with the square of their count.
   size_t pairs_per_shape = 0;
 };
@@ -64,10 +70,11 @@ class CollisionWorld {
   // All contacts at `poses` (one per body), appended to *out in a deterministic order:
   // sorted by (body_a, body_b), then in a fixed order within a pair. Up to 4 points per
   // convex pair (a manifold enough for resting contact: a box on a plane or a box gives 4),
-  // and per child for compounds; static-static pairs are skipped. Returns an empty string, or
-  // why it stopped, adding no contacts: the query's pair budget ran out.
-  std::string FindContacts(const std::vector<CollisionPose>& poses, const ContactQuery& query,
-                           std::vector<Contact>* out);
+  // and per child for compounds; static-static pairs are skipped. An error, with no contacts
+  // added, when the query's pair budget runs out (the message names the limit and a pair),
+  // or when `poses`, `query.margins` or `query.active` do not have one entry per body.
+  Status FindContacts(const std::vector<CollisionPose>& poses, const ContactQuery& query,
+                      std::vector<Contact>* out);
 
  private:
   struct Impl;

@@ -1,6 +1,8 @@
 // The only translation unit that includes FCL: geometry for GJK/EPA (libccd) queries
-// between convex shapes that have no analytic routine here (capsule/cylinder vs polytopes,
-// cylinder vs cylinder, ...). Planes and meshes never reach FCL (see collision.h).
+// between convex shapes that have no routine of their own in narrowphase.cpp (capsule or
+// cylinder vs polytopes, cylinder vs cylinder or triangle, big polytopes, and the closest
+// points when clipping leaves none). Planes never reach FCL; a mesh reaches it only one
+// triangle at a time, as a prism (TrianglePrism).
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/convex.h>

@@ -1,7 +1,10 @@
 // Own narrowphase: analytic sphere/capsule routines, SAT for boxes, hulls and triangles, the
 // analytic half-space, and the manifold builder (support features clipped against each
 // other, Sutherland-Hodgman, as in Box2D / ODE / Jolt). FCL (fcl_bridge.cpp) only supplies
-// the normal for pairs that have no routine here (capsule/cylinder vs polytopes).
+// the closest points (or deepest penetration) for pairs that have no routine here (capsule or
+// cylinder vs boxes and hulls, cylinder vs cylinder or triangle), for polytopes too big for
+// SAT (kMaxSatWork), and when clipping leaves no point; a table by shape kind (kPairTable)
+// picks the routine.
 #include "collision/narrowphase.h"
 
 #include <algorithm>
@@ -838,63 +841,73 @@ void ViaFcl(const Placed& a, const Placed& b, double margin, Scratch* s,
   BuildManifold(a, b, c, true, margin, -1, true, s, out);
 }
 
+void SphereSphere(const Placed& a, const Placed& b, double margin, Scratch*,
+                  std::vector<ContactPoint>* out) {
+  ContactPoint c;
+  if (SpherePoint(a.p, a.g->radius, b.p, Vec3(0, 1, 0), b.g->radius, margin, &c)) {
+    out->push_back(c);
+  }
+}
+
+void SphereCapsule(const Placed& a, const Placed& b, double margin, Scratch*,
+                   std::vector<ContactPoint>* out) {
+  ContactPoint c;
+  const Vec3 ax = b.R.col(1) * b.g->half_length;
+  const Vec3 q = ClosestOnSegment(a.p, b.p - ax, b.p + ax);
+  if (SpherePoint(a.p, a.g->radius, q, AnyPerpendicular(b.R.col(1)), b.g->radius, margin, &c)) {
+    out->push_back(c);
+  }
+}
+
+// The routines of the table below, with one signature.
+using ConvexFn = void (*)(const Placed& a, const Placed& b, double margin, Scratch* s,
+                          std::vector<ContactPoint>* out);
+
+constexpr ConvexFn kSphereBox = [](const Placed& a, const Placed& b, double margin, Scratch*,
+                                   std::vector<ContactPoint>* out) {
+  SphereBox(a, b, margin, out);
+};
+constexpr ConvexFn kSphereHull = [](const Placed& a, const Placed& b, double margin, Scratch*,
+                                    std::vector<ContactPoint>* out) {
+  SphereHull(a, b, margin, out);
+};
+constexpr ConvexFn kSphereCylinder = [](const Placed& a, const Placed& b, double margin, Scratch*,
+                                        std::vector<ContactPoint>* out) {
+  SphereCylinder(a, b, margin, out);
+};
+constexpr ConvexFn kSphereTriangle = [](const Placed& a, const Placed& b, double margin, Scratch*,
+                                        std::vector<ContactPoint>* out) {
+  SphereTriangle(a, b, margin, out);
+};
+constexpr ConvexFn kBoxBox = [](const Placed& a, const Placed& b, double margin, Scratch* s,
+                                std::vector<ContactPoint>* out) { BoxBox(a, b, margin, s, out); };
+constexpr ConvexFn kPolytopeSat = [](const Placed& a, const Placed& b, double margin, Scratch* s,
+                                     std::vector<ContactPoint>* out) {
+  PolytopeSat(a, b, margin, s, out);
+};
+// Triangle against triangle: meshes never collide with meshes.
+constexpr ConvexFn kNone = [](const Placed&, const Placed&, double, Scratch*,
+                              std::vector<ContactPoint>*) {};
+
+// The routine for shapes a and b with Rank(a.kind) <= Rank(b.kind), indexed by
+// [Rank(a.kind)][Rank(b.kind)]; the entries below the diagonal are never used (CollideConvex
+// swaps the pair).
+constexpr int kRanks = 6;
+constexpr ConvexFn kPairTable[kRanks][kRanks] = {
+    // b: sphere, capsule, box, hull, cylinder, triangle
+    /* sphere   */ {SphereSphere, SphereCapsule, kSphereBox, kSphereHull, kSphereCylinder,
+                    kSphereTriangle},
+    /* capsule  */ {kNone, CapsuleCapsule, ViaFcl, ViaFcl, ViaFcl, CapsuleTriangle},
+    /* box      */ {kNone, kNone, kBoxBox, kPolytopeSat, ViaFcl, kPolytopeSat},
+    /* hull     */ {kNone, kNone, kNone, kPolytopeSat, ViaFcl, kPolytopeSat},
+    /* cylinder */ {kNone, kNone, kNone, kNone, ViaFcl, ViaFcl},
+    /* triangle */ {kNone, kNone, kNone, kNone, kNone, kNone},
+};
+
 void Ordered(const Placed& a, const Placed& b, double margin, Scratch* s,
              std::vector<ContactPoint>* out) {
   // Rank(a.kind) <= Rank(b.kind).
-  switch (a.kind) {
-    case GeomKind::kSphere: {
-      const double r = a.g->radius;
-      ContactPoint c;
-      switch (b.kind) {
-        case GeomKind::kSphere:
-          if (SpherePoint(a.p, r, b.p, Vec3(0, 1, 0), b.g->radius, margin, &c)) out->push_back(c);
-          return;
-        case GeomKind::kCapsule: {
-          const Vec3 ax = b.R.col(1) * b.g->half_length;
-          const Vec3 q = ClosestOnSegment(a.p, b.p - ax, b.p + ax);
-          if (SpherePoint(a.p, r, q, AnyPerpendicular(b.R.col(1)), b.g->radius, margin, &c)) {
-            out->push_back(c);
-          }
-          return;
-        }
-        case GeomKind::kBox: SphereBox(a, b, margin, out); return;
-        case GeomKind::kHull: SphereHull(a, b, margin, out); return;
-        case GeomKind::kCylinder: SphereCylinder(a, b, margin, out); return;
-        case GeomKind::kTriangle: SphereTriangle(a, b, margin, out); return;
-      }
-      return;
-    }
-    case GeomKind::kCapsule:
-      if (b.kind == GeomKind::kCapsule) {
-        CapsuleCapsule(a, b, margin, s, out);
-      } else if (b.kind == GeomKind::kTriangle) {
-        CapsuleTriangle(a, b, margin, s, out);
-      } else {
-        ViaFcl(a, b, margin, s, out);
-      }
-      return;
-    case GeomKind::kBox:
-      if (b.kind == GeomKind::kBox) {
-        BoxBox(a, b, margin, s, out);
-      } else if (b.kind == GeomKind::kHull || b.kind == GeomKind::kTriangle) {
-        PolytopeSat(a, b, margin, s, out);
-      } else {
-        ViaFcl(a, b, margin, s, out);
-      }
-      return;
-    case GeomKind::kHull:
-      if (b.kind == GeomKind::kHull || b.kind == GeomKind::kTriangle) {
-        PolytopeSat(a, b, margin, s, out);
-      } else {
-        ViaFcl(a, b, margin, s, out);
-      }
-      return;
-    case GeomKind::kCylinder:
-      ViaFcl(a, b, margin, s, out);  // cylinder vs cylinder or triangle
-      return;
-    case GeomKind::kTriangle:
-      return;  // triangle-triangle: meshes never collide with meshes
-  }
+  kPairTable[Rank(a.kind)][Rank(b.kind)](a, b, margin, s, out);
 }
 
 }  // namespace

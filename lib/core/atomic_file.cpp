@@ -27,14 +27,14 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-std::string AtomicFile::Open() {
+Status AtomicFile::Open() {
   file_ = std::fopen(tmp_.c_str(), "wb");
-  if (!file_) return "cannot write '" + path_ + "': " + std::strerror(errno);
-  return {};
+  if (!file_) return Status::Error("cannot write '" + path_ + "': " + std::strerror(errno));
+  return OkStatus();
 }
 
-std::string AtomicFile::Commit() {
-  if (!file_) return "cannot write '" + path_ + "': file is not open";
+Status AtomicFile::Commit() {
+  if (!file_) return Status::Error("cannot write '" + path_ + "': file is not open");
   std::string error;
   if (std::ferror(file_) || std::fflush(file_) != 0) error = std::strerror(errno);
   if (std::fclose(file_) != 0 && error.empty()) error = std::strerror(errno);
@@ -42,29 +42,29 @@ std::string AtomicFile::Commit() {
   if (error.empty() && std::rename(tmp_.c_str(), path_.c_str()) != 0) error = std::strerror(errno);
   if (!error.empty()) {
     std::remove(tmp_.c_str());
-    return "cannot write '" + path_ + "': " + error;
+    return Status::Error("cannot write '" + path_ + "': " + error);
   }
-  return {};
+  return OkStatus();
 }
 
-std::string WriteFileAtomically(const std::string& path, const std::string& bytes) {
+Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
   AtomicFile out(path);
-  if (std::string e = out.Open(); !e.empty()) return e;
+  if (Status s = out.Open(); !s.ok()) return s;
   if (std::fwrite(bytes.data(), 1, bytes.size(), out.file()) != bytes.size()) {
-    return "cannot write '" + path + "': " + std::strerror(errno);
+    return Status::Error("cannot write '" + path + "': " + std::strerror(errno));
   }
   return out.Commit();
 }
 
 FolderLock::~FolderLock() { Release(); }
 
-std::string FolderLock::Acquire(const std::string& folder) {
+Status FolderLock::Acquire(const std::string& folder) {
   Release();
   path_ = (folder.empty() ? std::string(".") : folder) + "/" + kLockFileName;
   const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) {
-    return "cannot lock output folder '" + folder + "': cannot open '" + path_ +
-           "': " + std::strerror(errno);
+    return Status::Error("cannot lock output folder '" + folder + "': cannot open '" + path_ +
+                         "': " + std::strerror(errno));
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
@@ -76,21 +76,22 @@ std::string FolderLock::Acquire(const std::string& folder) {
     }
     ::close(fd);
     if (e != EWOULDBLOCK) {
-      return "cannot lock output folder '" + folder + "': " + std::strerror(e);
+      return Status::Error("cannot lock output folder '" + folder + "': " + std::strerror(e));
     }
-    return "output folder '" + folder + "' is in use by another guidesim" +
-           (holder.empty() ? std::string() : " (process " + holder + ")") +
-           ": wait for it to finish, or choose another -o";
+    return Status::Error("output folder '" + folder + "' is in use by another guidesim" +
+                         (holder.empty() ? std::string() : " (process " + holder + ")") +
+                         ": wait for it to finish, or choose another -o");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd, 0) != 0 ||
       ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
     const std::string e = std::strerror(errno);
     ::close(fd);
-    return "cannot lock output folder '" + folder + "': cannot write '" + path_ + "': " + e;
+    return Status::Error("cannot lock output folder '" + folder + "': cannot write '" + path_ +
+                         "': " + e);
   }
   fd_ = fd;
-  return {};
+  return OkStatus();
 }
 
 void FolderLock::Release(bool remove_file) {

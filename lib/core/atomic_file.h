@@ -6,6 +6,8 @@
 #include <functional>
 #include <string>
 
+#include "core/status.h"
+
 namespace guidesim {
 
 // A file being written under a temporary name next to `path`. Commit() closes it and renames
@@ -17,10 +19,13 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  // Empty string on success, else a message such as "cannot write 'x': Permission denied".
-  std::string Open();
+  // Creates the temporary file. An error is a message such as
+  // "cannot write 'x': Permission denied".
+  Status Open();
   std::FILE* file() { return file_; }
-  std::string Commit();
+  // Closes the temporary file and renames it to path(); on an error (a write that failed, a
+  // full disk) it removes the temporary file.
+  Status Commit();
   const std::string& path() const { return path_; }
 
  private:
@@ -29,8 +34,8 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
 };
 
-// Writes `bytes` to `path` atomically. Empty string on success, else a message.
-std::string WriteFileAtomically(const std::string& path, const std::string& bytes);
+// Writes `bytes` to `path` atomically.
+Status WriteFileAtomically(const std::string& path, const std::string& bytes);
 
 // An exclusive lock on a folder, held until destruction (or the process's end): flock(2) on
 // the file kLockFileName inside it, which stays there (removing it would race with the next
@@ -43,9 +48,9 @@ class FolderLock {
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
-  // Takes the lock without waiting. Empty string on success, else a message: the folder is
-  // in use by another process (its id when known), or the lock file cannot be made.
-  std::string Acquire(const std::string& folder);
+  // Takes the lock without waiting. An error says the folder is in use by another process
+  // (its id when known), or that the lock file cannot be made.
+  Status Acquire(const std::string& folder);
   // Releases the lock; with remove_file, also deletes the lock file (for a folder about to
   // be removed because nothing was written into it).
   void Release(bool remove_file = false);

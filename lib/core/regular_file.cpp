@@ -37,19 +37,17 @@ std::string Limit(std::uint64_t limit) {
 }
 
 // open(2) without blocking (a FIFO with no writer would block open itself), then fstat on the
-// descriptor: a regular file's descriptor (back in blocking mode) and its size in *size, or -1
-// and the reason in *reason.
-int OpenRegular(const std::string& path, std::uint64_t* size, std::string* reason) {
+// descriptor: a regular file's descriptor (back in blocking mode) in *fd and its size in
+// *size, or an error (the reason) and *fd = -1.
+Status OpenRegular(const std::string& path, int* fd_out, std::uint64_t* size) {
+  *fd_out = -1;
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    *reason = ErrnoReason(errno);
-    return -1;
-  }
+  if (fd < 0) return Status::Error(ErrnoReason(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
-    *reason = ErrnoReason(errno);
+    const int e = errno;
     ::close(fd);
-    return -1;
+    return Status::Error(ErrnoReason(e));
   }
   if (!S_ISREG(st.st_mode)) {
     const char* kind = S_ISDIR(st.st_mode)    ? nullptr
@@ -58,14 +56,15 @@ int OpenRegular(const std::string& path, std::uint64_t* size, std::string* reaso
                        : S_ISBLK(st.st_mode)  ? "a block device"
                        : S_ISSOCK(st.st_mode) ? "a socket"
                                               : "a special file";
-    *reason = kind ? std::string("it is not a regular file but ") + kind : "it is a directory";
     ::close(fd);
-    return -1;
+    return Status::Error(kind ? std::string("it is not a regular file but ") + kind
+                              : "it is a directory");
   }
   const int flags = ::fcntl(fd, F_GETFL);
   if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   *size = static_cast<std::uint64_t>(st.st_size);
-  return fd;
+  *fd_out = fd;
+  return OkStatus();
 }
 
 }  // namespace
@@ -74,18 +73,17 @@ std::string TooLargeReason(std::uint64_t found, std::uint64_t limit) {
   return "it is " + std::to_string(found) + " bytes, more than " + Limit(limit);
 }
 
-std::string ReadRegularFile(const std::string& path, std::uint64_t max_bytes,
-                            std::string* bytes) {
+Status ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes) {
   bytes->clear();
-  std::string reason;
   std::uint64_t size = 0;
-  const int fd = OpenRegular(path, &size, &reason);
-  if (fd < 0) return reason;
+  int fd = -1;
+  if (Status s = OpenRegular(path, &fd, &size); !s.ok()) return s;
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
-  if (size > max_bytes) return TooLargeReason(size, max_bytes);
+  if (size > max_bytes) return Status::Error(TooLargeReason(size, max_bytes));
+  std::string reason;  // empty while the read goes well
   // The size fstat gave, then whatever the file grew by since (a file of /proc says 0), in
   // steps of 64 KiB, up to one byte past the limit.
   const std::uint64_t cap = max_bytes == UINT64_MAX ? max_bytes : max_bytes + 1;
@@ -109,20 +107,23 @@ std::string ReadRegularFile(const std::string& path, std::uint64_t max_bytes,
   if (reason.empty() && done > max_bytes) {
     reason = "it grew to more than " + Limit(max_bytes) + " while being read";
   }
-  if (!reason.empty()) bytes->clear();
-  return reason;
+  if (reason.empty()) return OkStatus();
+  bytes->clear();
+  return Status::Error(reason);
 }
 
-std::FILE* OpenRegularFile(const std::string& path, std::string* reason) {
+Status OpenRegularFile(const std::string& path, std::FILE** file) {
+  *file = nullptr;
   std::uint64_t size = 0;
-  const int fd = OpenRegular(path, &size, reason);
-  if (fd < 0) return nullptr;
-  std::FILE* f = ::fdopen(fd, "rb");
-  if (!f) {
-    *reason = ErrnoReason(errno);
+  int fd = -1;
+  if (Status s = OpenRegular(path, &fd, &size); !s.ok()) return s;
+  *file = ::fdopen(fd, "rb");
+  if (!*file) {
+    const int e = errno;
     ::close(fd);
+    return Status::Error(ErrnoReason(e));
   }
-  return f;
+  return OkStatus();
 }
 
 }  // namespace guidesim

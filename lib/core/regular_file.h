@@ -4,7 +4,7 @@
 // open), read with a size limit. A FIFO (which would block), a device such as /dev/zero (which
 // never ends), a socket or a directory is refused at once, without a read.
 //
-// The functions return only the REASON, never the path, so that each caller keeps its own
+// The functions' errors give only the REASON, never the path, so that each caller keeps its own
 // wording around it ("cannot read the scene file: REASON", "mesh 'x' cannot be read as a
 // mesh (REASON)", "cannot read 'PATH': REASON"). The reasons:
 //   "no such file", "permission denied", "it is a directory",
@@ -17,17 +17,19 @@
 #include <cstdio>
 #include <string>
 
+#include "core/status.h"
+
 namespace guidesim {
 
 // Reads the whole of `path` into *bytes if it is a regular file of at most `max_bytes`. The
 // size fstat gives is checked first; the file is then read to its end (past that size if it
-// grew since), but never past `max_bytes`. Empty string on success, else the reason (and
-// *bytes empty).
-std::string ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes);
+// grew since), but never past `max_bytes`. On an error, its message is the reason (and
+// *bytes is empty).
+Status ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes);
 
-// Opens `path` for reading (a stream, no size limit) only if it is a regular file. Returns
-// the stream, or nullptr and the reason in *reason.
-std::FILE* OpenRegularFile(const std::string& path, std::string* reason);
+// Opens `path` for reading (a stream, no size limit) only if it is a regular file: the stream
+// in *file (the caller closes it), or an error whose message is the reason (*file nullptr).
+Status OpenRegularFile(const std::string& path, std::FILE** file);
 
 // "it is N bytes, more than the limit of M bytes (K MiB)": the reason ReadRegularFile gives
 // for a file over its limit, for callers that check bytes they got another way.

@@ -1,5 +1,8 @@
 #include "io/frame_writer.h"
 
+#include <chrono>
+
+#include "core/atomic_file.h"
 #include "io/png.h"
 
 namespace guidesim {
@@ -10,7 +13,7 @@ FrameWriter::FrameWriter(int threads, int max_queued)
 }
 
 FrameWriter::~FrameWriter() {
-  Finish();
+  (void)Finish();  // errors were for the caller of Finish
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -20,10 +23,25 @@ FrameWriter::~FrameWriter() {
 }
 
 void FrameWriter::Write(const Job& job) {
-  const std::string e = WritePng(job.path, job.image);
+  // WritePng's two halves, timed apart (render --profile: encode, write).
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t0) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  };
+  std::string bytes;
+  const auto t0 = Clock::now();
+  Status s = EncodePng(job.image, &bytes);
+  encode_ns_ += since(t0);
+  if (!s.ok()) {
+    s = s.Prefixed("cannot write '" + job.path + "': ");
+  } else {
+    const auto t1 = Clock::now();
+    s = WriteFileAtomically(job.path, bytes);
+    write_ns_ += since(t1);
+  }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!e.empty()) {
-    if (error_.empty()) error_ = e;
+  if (!s.ok()) {
+    if (error_.ok()) error_ = std::move(s);
   } else {
     written_.push_back(job.path);
   }
@@ -33,11 +51,11 @@ bool FrameWriter::Submit(std::string path, Image image) {
   if (workers_.empty()) {
     Write({std::move(path), std::move(image)});
     std::lock_guard<std::mutex> lock(mutex_);
-    return error_.empty();
+    return error_.ok();
   }
   std::unique_lock<std::mutex> lock(mutex_);
-  has_room_.wait(lock, [&] { return queue_.size() < max_queued_ || !error_.empty(); });
-  if (!error_.empty()) return false;
+  has_room_.wait(lock, [&] { return queue_.size() < max_queued_ || !error_.ok(); });
+  if (!error_.ok()) return false;
   queue_.push_back({std::move(path), std::move(image)});
   lock.unlock();
   has_job_.notify_one();
@@ -66,7 +84,7 @@ void FrameWriter::Work() {
   }
 }
 
-std::string FrameWriter::Finish() {
+Status FrameWriter::Finish() {
   std::unique_lock<std::mutex> lock(mutex_);
   idle_.wait(lock, [&] { return queue_.empty() && busy_ == 0; });
   return error_;

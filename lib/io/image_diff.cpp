@@ -4,18 +4,19 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace guidesim {
 namespace {
 
-void RequireSameSize(const Image& a, const Image& b) {
+Status CheckSameSize(const Image& a, const Image& b) {
   if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size()) {
-    throw std::invalid_argument("image sizes differ: " + std::to_string(a.width) + "x" +
-                                std::to_string(a.height) + " vs " + std::to_string(b.width) +
-                                "x" + std::to_string(b.height));
+    return Status::Error("image sizes differ: " + std::to_string(a.width) + "x" +
+                         std::to_string(a.height) + " vs " + std::to_string(b.width) + "x" +
+                         std::to_string(b.height));
   }
+  return OkStatus();
 }
 
 int PixelMaxDiff(const std::uint8_t* p, const std::uint8_t* q) {
@@ -26,40 +27,31 @@ int PixelMaxDiff(const std::uint8_t* p, const std::uint8_t* q) {
 
 }  // namespace
 
-int MaxChannelDiff(const Image& a, const Image& b) {
-  RequireSameSize(a, b);
-  int m = 0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) {
-    m = std::max(m, std::abs(int{a.rgb[i]} - int{b.rgb[i]}));
-  }
-  return m;
-}
-
-std::int64_t DifferingPixels(const Image& a, const Image& b, int threshold) {
-  RequireSameSize(a, b);
-  std::int64_t n = 0;
-  for (size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
-    if (PixelMaxDiff(&a.rgb[i], &b.rgb[i]) > threshold) ++n;
-  }
-  return n;
-}
-
-double DifferingFraction(const Image& a, const Image& b, int threshold) {
-  const std::int64_t n = DifferingPixels(a, b, threshold);
-  const size_t pixels = a.rgb.size() / 3;
-  return pixels == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(pixels);
-}
-
-double Psnr(const Image& a, const Image& b) {
-  RequireSameSize(a, b);
+Status CompareImages(const Image& a, const Image& b, int threshold, ImageDiff* out) {
+  *out = ImageDiff{};
+  if (Status s = CheckSameSize(a, b); !s.ok()) return s;
+  int max_diff = 0;
   std::uint64_t sum_sq = 0;
   for (size_t i = 0; i < a.rgb.size(); ++i) {
     const int d = int{a.rgb[i]} - int{b.rgb[i]};
+    max_diff = std::max(max_diff, std::abs(d));
     sum_sq += static_cast<std::uint64_t>(d * d);
   }
-  if (sum_sq == 0) return std::numeric_limits<double>::infinity();
-  const double mse = static_cast<double>(sum_sq) / static_cast<double>(a.rgb.size());
-  return 10.0 * std::log10(255.0 * 255.0 / mse);
+  std::int64_t differing = 0;
+  for (size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
+    if (PixelMaxDiff(&a.rgb[i], &b.rgb[i]) > threshold) ++differing;
+  }
+  const size_t pixels = a.rgb.size() / 3;
+  out->max_channel_diff = max_diff;
+  out->differing_pixels = differing;
+  out->pixels = static_cast<std::int64_t>(pixels);
+  out->differing_fraction =
+      pixels == 0 ? 0.0 : static_cast<double>(differing) / static_cast<double>(pixels);
+  if (sum_sq != 0) {
+    const double mse = static_cast<double>(sum_sq) / static_cast<double>(a.rgb.size());
+    out->psnr = 10.0 * std::log10(255.0 * 255.0 / mse);
+  }
+  return OkStatus();
 }
 
 void HeatColor(int d, std::uint8_t rgb[3]) {
@@ -84,13 +76,14 @@ void HeatColor(int d, std::uint8_t rgb[3]) {
   if (rgb[0] == 0 && rgb[1] == 0 && rgb[2] == 0) rgb[2] = 1;
 }
 
-Image HeatMap(const Image& a, const Image& b) {
-  RequireSameSize(a, b);
+Status HeatMap(const Image& a, const Image& b, Image* out) {
+  if (Status s = CheckSameSize(a, b); !s.ok()) return s;
   Image h(a.width, a.height);
   for (size_t i = 0; i + 2 < a.rgb.size(); i += 3) {
     HeatColor(PixelMaxDiff(&a.rgb[i], &b.rgb[i]), &h.rgb[i]);
   }
-  return h;
+  *out = std::move(h);
+  return OkStatus();
 }
 
 }  // namespace guidesim

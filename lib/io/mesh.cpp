@@ -28,6 +28,7 @@ extern "C" {
 }
 
 #include "core/regular_file.h"
+#include "core/status.h"
 
 namespace guidesim {
 namespace {
@@ -66,7 +67,7 @@ std::string Point(double x, double y, double z) {
 
 // Reads the regular file at `path` (at most kMaxMeshFileBytes) into `bytes`, or returns why
 // not (core/regular_file.h: a FIFO, a device or a directory is refused without a read).
-std::string ReadMeshInput(const std::string& path, std::string* bytes) {
+Status ReadMeshInput(const std::string& path, std::string* bytes) {
   return ReadRegularFile(path, static_cast<std::uint64_t>(kMaxMeshFileBytes), bytes);
 }
 
@@ -92,9 +93,8 @@ class GuardedIOSystem : public Assimp::IOSystem {
       return nullptr;
     }
     std::string bytes;
-    const std::string why = ReadMeshInput(Resolve(file), &bytes);
-    if (!why.empty()) {
-      Refuse(file, why);
+    if (Status s = ReadMeshInput(Resolve(file), &bytes); !s.ok()) {
+      Refuse(file, s.message());
       return nullptr;
     }
     auto* data = new uint8_t[bytes.size() + 1];
@@ -310,33 +310,33 @@ int XmlNesting(std::string_view xml) {
 // A binary glTF's lengths (its header's total, every chunk's) must stay inside the file:
 // assimp allocates what a chunk header says before it reads (a forged length of 4 GB in a
 // 1.6 KB file made it take 4.6 GB and a minute; found by the mesh fuzzer).
-std::string GlbLayout(const std::string& bytes) {
-  if (bytes.size() < 12 || bytes.compare(0, 4, "glTF") != 0) return "";
+Status GlbLayout(const std::string& bytes) {
+  if (bytes.size() < 12 || bytes.compare(0, 4, "glTF") != 0) return OkStatus();
   const std::uint64_t size = bytes.size();
   const std::uint64_t total = ReadU32(bytes, 8);
   auto past_end = [&](const char* what, std::uint64_t n) {
     return "has a binary glTF " + std::string(what) + " of " + std::to_string(n) +
            " bytes that runs past the end of the file (" + std::to_string(size) + " bytes)";
   };
-  if (total > size) return past_end("length", total);
+  if (total > size) return Status::Error(past_end("length", total));
   if (ReadU32(bytes, 4) == 1) {  // glTF 1: one content chunk after a 20-byte header
     if (size >= 20 && 20 + std::uint64_t{ReadU32(bytes, 12)} > total) {
-      return past_end("content", ReadU32(bytes, 12));
+      return Status::Error(past_end("content", ReadU32(bytes, 12)));
     }
-    return "";
+    return OkStatus();
   }
   for (std::uint64_t at = 12; at + 8 <= total;) {  // glTF 2: chunks of (length, type, data)
     const std::uint64_t length = ReadU32(bytes, static_cast<size_t>(at));
-    if (at + 8 + length > total) return past_end("chunk", length);
+    if (at + 8 + length > total) return Status::Error(past_end("chunk", length));
     at += 8 + length;
   }
-  return "";
+  return OkStatus();
 }
 
 // Refuses XML nested too deep; a glTF whose JSON nests too deep, which has too many nodes, or
 // whose node tree is too deep or has a cycle. Other bytes pass (assimp reports its own
 // errors).
-std::string Prescan(const std::string& bytes) {
+Status Prescan(const std::string& bytes) {
   size_t first = 0;
   if (bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) first = 3;
   while (first < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[first]))) ++first;
@@ -345,26 +345,26 @@ std::string Prescan(const std::string& bytes) {
   if (text && first < bytes.size() && bytes[first] == '<') {
     const int nesting = XmlNesting(std::string_view(bytes).substr(first));
     if (nesting > kMaxMeshNesting) {
-      return "has its XML nested " + std::to_string(nesting) + " elements deep (the limit is " +
-             std::to_string(kMaxMeshNesting) + ")";
+      return Status::Error("has its XML nested " + std::to_string(nesting) +
+                           " elements deep (the limit is " + std::to_string(kMaxMeshNesting) + ")");
     }
-    return "";
+    return OkStatus();
   }
-  if (std::string why = GlbLayout(bytes); !why.empty()) return why;
+  if (Status s = GlbLayout(bytes); !s.ok()) return s;
   std::string_view json;
-  if (!GltfJson(bytes, &json)) return "";
-  if (!text && bytes.compare(0, 4, "glTF") != 0) return "";
+  if (!GltfJson(bytes, &json)) return OkStatus();
+  if (!text && bytes.compare(0, 4, "glTF") != 0) return OkStatus();
   const int nesting = JsonNesting(json);
   if (nesting > kMaxMeshNesting) {
-    return "has its glTF JSON nested " + std::to_string(nesting) + " levels deep (the limit is " +
-           std::to_string(kMaxMeshNesting) + ")";
+    return Status::Error("has its glTF JSON nested " + std::to_string(nesting) +
+                         " levels deep (the limit is " + std::to_string(kMaxMeshNesting) + ")");
   }
   NodeGraphSax sax;
   nlohmann::json::sax_parse(json.begin(), json.end(), &sax, nlohmann::json::input_format_t::json,
                             /*strict=*/false);
   if (sax.too_many) {
-    return "has too many scene-graph nodes (" + std::to_string(sax.count) + "; the limit is " +
-           std::to_string(kMaxMeshNodes) + ")";
+    return Status::Error("has too many scene-graph nodes (" + std::to_string(sax.count) +
+                         "; the limit is " + std::to_string(kMaxMeshNodes) + ")");
   }
   const long long n = static_cast<long long>(sax.children.size());
   for (long long v = 0; v < n; ++v) {
@@ -390,8 +390,8 @@ std::string Prescan(const std::string& bytes) {
         const long long c = kids[next++];
         if (c < 0 || c >= n) continue;  // assimp reports bad indices
         if (state[static_cast<size_t>(c)] == 1) {
-          return "has a scene-graph node that is its own ancestor (node " + std::to_string(c) +
-                 ")";
+          return Status::Error("has a scene-graph node that is its own ancestor (node " +
+                               std::to_string(c) + ")");
         }
         if (state[static_cast<size_t>(c)] == 0) {
           state[static_cast<size_t>(c)] = 1;
@@ -410,10 +410,10 @@ std::string Prescan(const std::string& bytes) {
     }
   }
   if (deepest > kMaxMeshNodeDepth) {
-    return "has its scene graph nested " + std::to_string(deepest) +
-           " nodes deep (the limit is " + std::to_string(kMaxMeshNodeDepth) + ")";
+    return Status::Error("has its scene graph nested " + std::to_string(deepest) +
+                         " nodes deep (the limit is " + std::to_string(kMaxMeshNodeDepth) + ")");
   }
-  return "";
+  return OkStatus();
 }
 
 // ---- From assimp's scene to ours ----------------------------------------------------------
@@ -422,39 +422,44 @@ std::string Prescan(const std::string& bytes) {
 // range, every coordinate used finite, the node tree (walked iteratively) within the depth and
 // node limits with valid mesh references, and the triangle count over all instances within
 // the limit. `tris_of_mesh`: triangles each mesh gives once triangulated.
-std::string ValidateScene(const aiScene& scene, std::vector<unsigned long long>* tris_of_mesh) {
+Status ValidateScene(const aiScene& scene, std::vector<unsigned long long>* tris_of_mesh) {
   tris_of_mesh->assign(scene.mNumMeshes, 0);
-  if (scene.mNumMeshes > 0 && scene.mMeshes == nullptr) return "has a broken mesh list";
+  if (scene.mNumMeshes > 0 && scene.mMeshes == nullptr)
+    return Status::Error("has a broken mesh list");
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     const aiMesh* mesh = scene.mMeshes[m];
-    if (mesh == nullptr) return "has a broken mesh list";
-    if (mesh->mNumFaces > 0 && mesh->mFaces == nullptr) return "has a broken face list";
-    if (mesh->mNumVertices > 0 && mesh->mVertices == nullptr) return "has a broken vertex list";
+    if (mesh == nullptr) return Status::Error("has a broken mesh list");
+    if (mesh->mNumFaces > 0 && mesh->mFaces == nullptr)
+      return Status::Error("has a broken face list");
+    if (mesh->mNumVertices > 0 && mesh->mVertices == nullptr)
+      return Status::Error("has a broken vertex list");
     unsigned long long tris = 0;
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices > 0 && face.mIndices == nullptr) return "has a broken face";
+      if (face.mNumIndices > 0 && face.mIndices == nullptr)
+        return Status::Error("has a broken face");
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         const unsigned i = face.mIndices[k];
         if (i >= mesh->mNumVertices) {
           // Shown as the file wrote it: a negative index wraps to a large unsigned one.
           const long long shown = i > 0x7fffffffu ? static_cast<long long>(i) - (1ll << 32) : i;
-          return "has a face that uses vertex " + std::to_string(shown) +
-                 ", out of range (face " + std::to_string(f) + " of mesh " + std::to_string(m) +
-                 ", which has " + std::to_string(mesh->mNumVertices) + " vertices)";
+          return Status::Error("has a face that uses vertex " + std::to_string(shown) +
+                               ", out of range (face " + std::to_string(f) + " of mesh " +
+                               std::to_string(m) + ", which has " +
+                               std::to_string(mesh->mNumVertices) + " vertices)");
         }
         const aiVector3D& p = mesh->mVertices[i];
         if (face.mNumIndices >= 3 &&  // points and lines are dropped anyway
             (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))) {
-          return "has a vertex with a coordinate that is not a finite number (" +
-                 Point(p.x, p.y, p.z) + ")";
+          return Status::Error("has a vertex with a coordinate that is not a finite number (" +
+                               Point(p.x, p.y, p.z) + ")");
         }
       }
       if (face.mNumIndices >= 3) tris += face.mNumIndices - 2;
     }
     (*tris_of_mesh)[m] = tris;
   }
-  if (scene.mRootNode == nullptr) return "has no scene graph";
+  if (scene.mRootNode == nullptr) return Status::Error("has no scene graph");
   unsigned long long total = 0;
   long long nodes = 0;
   std::vector<std::pair<const aiNode*, int>> stack{{scene.mRootNode, 1}};
@@ -462,35 +467,40 @@ std::string ValidateScene(const aiScene& scene, std::vector<unsigned long long>*
     const auto [node, depth] = stack.back();
     stack.pop_back();
     if (++nodes > kMaxMeshNodes) {
-      return "has too many scene-graph nodes (more than " + std::to_string(kMaxMeshNodes) +
-             "; the limit is " + std::to_string(kMaxMeshNodes) + ")";
+      return Status::Error("has too many scene-graph nodes (more than " +
+                           std::to_string(kMaxMeshNodes) + "; the limit is " +
+                           std::to_string(kMaxMeshNodes) + ")");
     }
     if (depth > kMaxMeshNodeDepth) {
-      return "has its scene graph nested more than " + std::to_string(kMaxMeshNodeDepth) +
-             " nodes deep (the limit is " + std::to_string(kMaxMeshNodeDepth) + ")";
+      return Status::Error("has its scene graph nested more than " +
+                           std::to_string(kMaxMeshNodeDepth) + " nodes deep (the limit is " +
+                           std::to_string(kMaxMeshNodeDepth) + ")");
     }
-    if (node->mNumMeshes > 0 && node->mMeshes == nullptr) return "has a broken node";
+    if (node->mNumMeshes > 0 && node->mMeshes == nullptr) return Status::Error("has a broken node");
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       const unsigned m = node->mMeshes[k];
       if (m >= scene.mNumMeshes) {
-        return "has a node that uses mesh " + std::to_string(m) + ", out of range (the file has " +
-               std::to_string(scene.mNumMeshes) + ")";
+        return Status::Error("has a node that uses mesh " + std::to_string(m) +
+                             ", out of range (the file has " + std::to_string(scene.mNumMeshes) +
+                             ")");
       }
       total += (*tris_of_mesh)[m];
       if (total > static_cast<unsigned long long>(kMaxMeshTriangles)) {
         // Instances can multiply a small file's triangles: stop counting at the limit.
-        return "has too many triangles (more than " + std::to_string(kMaxMeshTriangles) +
-               " once triangulated, counting every instance; the limit is " +
-               std::to_string(kMaxMeshTriangles) + ")";
+        return Status::Error("has too many triangles (more than " +
+                             std::to_string(kMaxMeshTriangles) +
+                             " once triangulated, counting every instance; the limit is " +
+                             std::to_string(kMaxMeshTriangles) + ")");
       }
     }
-    if (node->mNumChildren > 0 && node->mChildren == nullptr) return "has a broken node";
+    if (node->mNumChildren > 0 && node->mChildren == nullptr)
+      return Status::Error("has a broken node");
     for (unsigned c = node->mNumChildren; c-- > 0;) {
-      if (node->mChildren[c] == nullptr) return "has a broken node";
+      if (node->mChildren[c] == nullptr) return Status::Error("has a broken node");
       stack.emplace_back(node->mChildren[c], depth + 1);
     }
   }
-  return "";
+  return OkStatus();
 }
 
 // Replaces every polygon with more than kMaxEarClippedPolygon corners by a triangle fan
@@ -627,20 +637,21 @@ std::string Extension(const std::string& name) {
 // The common path: bytes -> checks -> assimp (no post-processing) -> validation ->
 // triangulation -> our mesh. `base_dir`: where files beside the mesh are looked for ("" for
 // none).
-std::string ReadMeshBytes(const std::string& bytes, const std::string& extension,
-                          const std::string& base_dir, const Vec3& scale, TriMesh* out) {
+Status ReadMeshBytes(const std::string& bytes, const std::string& extension,
+                     const std::string& base_dir, const Vec3& scale, TriMesh* out) {
   *out = TriMesh{};
-  if (bytes.empty()) return "cannot be read as a mesh (the file is empty)";
+  if (bytes.empty()) return Status::Error("cannot be read as a mesh (the file is empty)");
   if (static_cast<long long>(bytes.size()) > kMaxMeshFileBytes) {
-    return "cannot be read as a mesh (" +
-           TooLargeReason(bytes.size(), static_cast<std::uint64_t>(kMaxMeshFileBytes)) + ")";
+    return Status::Error(
+        "cannot be read as a mesh (" +
+        TooLargeReason(bytes.size(), static_cast<std::uint64_t>(kMaxMeshFileBytes)) + ")");
   }
-  if (std::string error = Prescan(bytes); !error.empty()) return error;
+  if (Status s = Prescan(bytes); !s.ok()) return s;
   // assimp's PLY reader loops forever on a header that never ends (an end_header line).
   if ((bytes.compare(0, 3, "ply") == 0 || bytes.compare(0, 3, "PLY") == 0) &&
       bytes.find("\nend_header") == std::string::npos &&
       bytes.find("\rend_header") == std::string::npos) {
-    return "cannot be read as a mesh (its PLY header has no end_header line)";
+    return Status::Error("cannot be read as a mesh (its PLY header has no end_header line)");
   }
 
   Assimp::Importer importer;
@@ -650,12 +661,13 @@ std::string ReadMeshBytes(const std::string& bytes, const std::string& extension
   // crashes them), so the scene is validated first.
   const aiScene* scene =
       importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, Extension(extension).c_str());
-  if (scene == nullptr) return AssimpError(importer, io);
+  if (scene == nullptr) return Status::Error(AssimpError(importer, io));
   std::vector<unsigned long long> tris_of_mesh;
-  if (std::string error = ValidateScene(*scene, &tris_of_mesh); !error.empty()) return error;
+  if (Status s = ValidateScene(*scene, &tris_of_mesh); !s.ok()) return s;
   FanLargePolygons(const_cast<aiScene*>(scene));  // the importer's own scene, ours to change
   scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
-  if (scene == nullptr || scene->mRootNode == nullptr) return AssimpError(importer, io);
+  if (scene == nullptr || scene->mRootNode == nullptr)
+    return Status::Error(AssimpError(importer, io));
 
   TriMesh raw;
   CollectTriangles(*scene, &raw);
@@ -676,11 +688,11 @@ std::string ReadMeshBytes(const std::string& bytes, const std::string& extension
     }
     if (!why.empty()) {
       *out = TriMesh{};
-      return why;
+      return Status::Error(why);
     }
   }
-  if (out->triangles.empty()) return "has no triangles";
-  return "";
+  if (out->triangles.empty()) return Status::Error("has no triangles");
+  return OkStatus();
 }
 
 // A FILE* that collects what qhull writes (its error messages).
@@ -715,11 +727,11 @@ std::string FirstLine(const std::string& text) {
 
 }  // namespace
 
-std::string ReadMeshFile(const std::string& path, const Vec3& scale, TriMesh* out) {
+Status ReadMeshFile(const std::string& path, const Vec3& scale, TriMesh* out) {
   *out = TriMesh{};
   std::string bytes;
-  if (std::string why = ReadMeshInput(path, &bytes); !why.empty()) {
-    return "cannot be read as a mesh (" + why + ")";
+  if (Status s = ReadMeshInput(path, &bytes); !s.ok()) {
+    return Status::Error("cannot be read as a mesh (" + s.message() + ")");
   }
   const std::filesystem::path p(path);
   std::string base = p.parent_path().string();
@@ -727,8 +739,8 @@ std::string ReadMeshFile(const std::string& path, const Vec3& scale, TriMesh* ou
   return ReadMeshBytes(bytes, p.extension().string(), base, scale, out);
 }
 
-std::string ReadMeshFromMemory(const std::string& bytes, const std::string& extension,
-                               const Vec3& scale, TriMesh* out) {
+Status ReadMeshFromMemory(const std::string& bytes, const std::string& extension, const Vec3& scale,
+                          TriMesh* out) {
   return ReadMeshBytes(bytes, extension, /*base_dir=*/"", scale, out);
 }
 
@@ -824,7 +836,7 @@ void FlipTriangles(TriMesh* mesh) {
   for (auto& t : mesh->triangles) std::swap(t[1], t[2]);
 }
 
-std::string ConvexHull(const std::vector<Vec3>& points, TriMesh* out) {
+Status ConvexHull(const std::vector<Vec3>& points, TriMesh* out) {
   *out = TriMesh{};
   // Distinct points first: qhull needs 4 affinely independent ones (a scan that stops at 4).
   std::vector<PositionKey> distinct;
@@ -834,12 +846,13 @@ std::string ConvexHull(const std::vector<Vec3>& points, TriMesh* out) {
     if (std::find(distinct.begin(), distinct.end(), k) == distinct.end()) distinct.push_back(k);
   }
   if (distinct.size() < 4) {
-    return "its convex hull is flat (" + std::to_string(distinct.size()) +
-           " distinct vertices; a solid needs at least 4 not in one plane)";
+    return Status::Error("its convex hull is flat (" + std::to_string(distinct.size()) +
+                         " distinct vertices; a solid needs at least 4 not in one plane)");
   }
   Vec3 lo = points.front(), hi = points.front();
   for (const Vec3& p : points) {
-    if (!p.allFinite()) return "its convex hull cannot be built (a vertex is not finite)";
+    if (!p.allFinite())
+      return Status::Error("its convex hull cannot be built (a vertex is not finite)");
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
@@ -925,14 +938,14 @@ std::string ConvexHull(const std::vector<Vec3>& points, TriMesh* out) {
   qh_freeqhull(qh, !qh_ALL);
   int current_long = 0, total_long = 0;
   qh_memfreeshort(qh, &current_long, &total_long);
-  if (!error.empty()) return error;
+  if (!error.empty()) return Status::Error(error);
 
   // A hull thinner than round-off is flat too.
   if (out->triangles.empty() || SignedVolume(*out) <= 1e-12 * diagonal * diagonal * diagonal) {
     *out = TriMesh{};
-    return "its convex hull is flat (it has no volume)";
+    return Status::Error("its convex hull is flat (it has no volume)");
   }
-  return "";
+  return OkStatus();
 }
 
 }  // namespace guidesim

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/status.h"
 #include "math/trimesh.h"
 #include "math/types.h"
 
@@ -25,19 +26,19 @@ inline constexpr int kMaxEarClippedPolygon = 64;
 // transform keeps the triangles' winding outward), triangulated (points and lines dropped),
 // then scaled component-wise by `scale`. Vertices at exactly the same position are welded
 // (assimp keeps vertices apart that differ only in normal or texture coordinates) and
-// triangles that collapse onto an edge are dropped. Returns an empty string or an error
-// message: the file cannot be opened or is not a regular file (directories, FIFOs and devices
-// are refused without blocking), is past a limit above, cannot be read (with assimp's reason),
-// has a face index out of range, a coordinate that is not finite or past kMaxMeshCoordinate,
-// or holds no triangles. Files the mesh refers to (glTF buffers) are read with the same checks.
+// triangles that collapse onto an edge are dropped. An error (*out empty) says why: the file
+// cannot be opened or is not a regular file (directories, FIFOs and devices are refused
+// without blocking), is past a limit above, cannot be read (with assimp's reason), has a face
+// index out of range, a coordinate that is not finite or past kMaxMeshCoordinate, or holds
+// no triangles. Files the mesh refers to (glTF buffers) are read with the same checks.
 // Never crashes, hangs or recurses without bound, whatever the bytes.
-std::string ReadMeshFile(const std::string& path, const Vec3& scale, TriMesh* out);
+Status ReadMeshFile(const std::string& path, const Vec3& scale, TriMesh* out);
 
 // Same, from bytes in memory. `extension` is the format hint, as in a file name ("obj", "stl",
 // "ply", "gltf", "glb", "off"; with or without the dot, any case; empty: guessed from the
 // bytes). External files (glTF .bin buffers, OBJ .mtl) are never opened.
-std::string ReadMeshFromMemory(const std::string& bytes, const std::string& extension,
-                               const Vec3& scale, TriMesh* out);
+Status ReadMeshFromMemory(const std::string& bytes, const std::string& extension,
+                          const Vec3& scale, TriMesh* out);
 
 // Merges vertices at exactly the same position and drops triangles with a repeated vertex.
 // Unused vertices are dropped; the first occurrence of a position keeps its order.
@@ -68,9 +69,8 @@ inline constexpr double kHullTolerance = 1e-5;
 // The convex hull of `points` (qhull), as outward counter-clockwise triangles over the hull's
 // vertices only (coplanar facets are merged, then fan-triangulated), to kHullTolerance: every
 // point is inside the hull or less than kHullTolerance x the diagonal outside it. Near-linear
-// time (a million points on a sphere: about a second). Returns an empty string or an error
-// message: fewer than 4 points, or all of them in a plane or on a line (a flat hull has no
-// volume).
-std::string ConvexHull(const std::vector<Vec3>& points, TriMesh* out);
+// time (a million points on a sphere: about a second). An error (*out empty) says why: fewer
+// than 4 points, or all of them in a plane or on a line (a flat hull has no volume).
+Status ConvexHull(const std::vector<Vec3>& points, TriMesh* out);
 
 }  // namespace guidesim

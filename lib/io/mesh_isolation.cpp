@@ -31,12 +31,13 @@
 namespace guidesim {
 namespace {
 
-// The child's answer on the pipe: u64 error length, error bytes, u64 vertex count, the
+// The child's answer on the pipe: u64 error length (0: ok), error bytes, u64 vertex count, the
 // vertices (3 doubles each), u64 triangle count, the triangles (3 int32 each). Native byte
 // order: both ends are this process image.
 void Put(std::string* out, std::uint64_t n) { out->append(reinterpret_cast<const char*>(&n), 8); }
 
-std::string Serialize(const std::string& error, const TriMesh& mesh) {
+std::string Serialize(const Status& status, const TriMesh& mesh) {
+  const std::string& error = status.message();  // empty when ok
   std::string s;
   Put(&s, error.size());
   s += error;
@@ -53,8 +54,9 @@ std::string Serialize(const std::string& error, const TriMesh& mesh) {
   return s;
 }
 
-// Reads what Serialize wrote; false when the bytes are short (the child died while writing).
-bool Deserialize(const std::string& s, std::string* error, TriMesh* mesh) {
+// Reads what Serialize wrote: the child's status in *status and its mesh; false when the bytes
+// are short (the child died while writing).
+bool Deserialize(const std::string& s, Status* status, TriMesh* mesh) {
   size_t at = 0;
   auto get = [&](std::uint64_t* n) {
     if (s.size() - at < 8) return false;
@@ -64,7 +66,7 @@ bool Deserialize(const std::string& s, std::string* error, TriMesh* mesh) {
   };
   std::uint64_t n = 0;
   if (!get(&n) || s.size() - at < n) return false;
-  error->assign(s, at, n);
+  *status = n == 0 ? OkStatus() : Status::Error(s.substr(at, n));
   at += n;
   if (!get(&n) || (s.size() - at) / 24 < n) return false;
   mesh->vertices.resize(n);
@@ -115,21 +117,21 @@ std::string Gigabytes(std::size_t bytes) {
 
 }  // namespace
 
-std::string RunMeshReaderIsolated(const std::function<std::string(TriMesh*)>& read,
-                                  TriMesh* out, const MeshIsolation& limits) {
+Status RunMeshReaderIsolated(const std::function<Status(TriMesh*)>& read, TriMesh* out,
+                             const MeshIsolation& limits) {
   *out = TriMesh{};
   if (!limits.isolate) return read(out);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
-    return std::string("cannot be read: cannot start the mesh reader (") + std::strerror(errno) +
-           ")";
+    return Status::Error(std::string("cannot be read: cannot start the mesh reader (") +
+                         std::strerror(errno) + ")");
   }
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    return std::string("cannot be read: cannot start the mesh reader (") + std::strerror(errno) +
-           ")";
+    return Status::Error(std::string("cannot be read: cannot start the mesh reader (") +
+                         std::strerror(errno) + ")");
   }
   if (pid == 0) {  // the child: read, answer, leave without running the parent's exit handlers
     ::close(fds[0]);
@@ -137,25 +139,26 @@ std::string RunMeshReaderIsolated(const std::function<std::string(TriMesh*)>& re
     const rlimit as{limits.memory_bytes, limits.memory_bytes};
     ::setrlimit(RLIMIT_AS, &as);
 #endif
-    std::string error;
+    Status result;
     TriMesh mesh;
     try {
-      error = read(&mesh);
+      result = read(&mesh);
     } catch (const std::bad_alloc&) {
-      error = "cannot be read: the mesh reader needs more than the limit of " +
-              Gigabytes(limits.memory_bytes) + " of memory for it";
+      result = Status::Error("cannot be read: the mesh reader needs more than the limit of " +
+                             Gigabytes(limits.memory_bytes) + " of memory for it");
       mesh = TriMesh{};
     } catch (const std::exception& e) {
-      error = std::string("cannot be read (") + e.what() + ")";
+      result = Status::Error(std::string("cannot be read (") + e.what() + ")");
       mesh = TriMesh{};
     }
     std::string answer;
     try {
-      answer = Serialize(error, mesh);
+      answer = Serialize(result, mesh);
     } catch (const std::bad_alloc&) {
-      answer = Serialize("cannot be read: the mesh reader needs more than the limit of " +
-                             Gigabytes(limits.memory_bytes) + " of memory for it",
-                         TriMesh{});
+      answer =
+          Serialize(Status::Error("cannot be read: the mesh reader needs more than the limit of " +
+                                  Gigabytes(limits.memory_bytes) + " of memory for it"),
+                    TriMesh{});
     }
     ::_exit(WriteAll(fds[1], answer) ? 0 : 3);
   }
@@ -190,21 +193,23 @@ std::string RunMeshReaderIsolated(const std::function<std::string(TriMesh*)>& re
   if (timed_out) {
     char secs[32];
     std::snprintf(secs, sizeof secs, "%g", limits.seconds > 0 ? limits.seconds : 60);
-    return std::string("cannot be read: the mesh reader (assimp) did not finish within ") + secs +
-           " s, the limit for one file";
+    return Status::Error(
+        std::string("cannot be read: the mesh reader (assimp) did not finish within ") + secs +
+        " s, the limit for one file");
   }
   if (WIFSIGNALED(status)) {
-    return "cannot be read: the mesh reader (assimp) crashed on this file (" +
-           SignalText(WTERMSIG(status)) + "); it is damaged or not a mesh of its format";
+    return Status::Error("cannot be read: the mesh reader (assimp) crashed on this file (" +
+                         SignalText(WTERMSIG(status)) +
+                         "); it is damaged or not a mesh of its format");
   }
-  std::string error;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !Deserialize(answer, &error, out)) {
+  Status result;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !Deserialize(answer, &result, out)) {
     *out = TriMesh{};
-    return "cannot be read: the mesh reader stopped without an answer (exit status " +
-           std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+    return Status::Error("cannot be read: the mesh reader stopped without an answer (exit status " +
+                         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
   }
-  if (!error.empty()) *out = TriMesh{};
-  return error;
+  if (!result.ok()) *out = TriMesh{};
+  return result;
 }
 
 // The default time budget: 60 s, plus 1 s per MiB of input (reading 512 MiB of OBJ text takes
@@ -214,17 +219,16 @@ MeshIsolation WithBudget(MeshIsolation limits, double bytes) {
   return limits;
 }
 
-std::string ReadMeshFileIsolated(const std::string& path, const Vec3& scale, TriMesh* out,
-                                 const MeshIsolation& limits) {
+Status ReadMeshFileIsolated(const std::string& path, const Vec3& scale, TriMesh* out,
+                            const MeshIsolation& limits) {
   struct stat st {};
   const double bytes = ::stat(path.c_str(), &st) == 0 ? static_cast<double>(st.st_size) : 0.0;
   return RunMeshReaderIsolated([&](TriMesh* mesh) { return ReadMeshFile(path, scale, mesh); },
                                out, WithBudget(limits, bytes));
 }
 
-std::string ReadMeshFromMemoryIsolated(const std::string& bytes, const std::string& extension,
-                                       const Vec3& scale, TriMesh* out,
-                                       const MeshIsolation& limits) {
+Status ReadMeshFromMemoryIsolated(const std::string& bytes, const std::string& extension,
+                                  const Vec3& scale, TriMesh* out, const MeshIsolation& limits) {
   return RunMeshReaderIsolated(
       [&](TriMesh* mesh) { return ReadMeshFromMemory(bytes, extension, scale, mesh); }, out,
       WithBudget(limits, static_cast<double>(bytes.size())));

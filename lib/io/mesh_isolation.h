@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "core/status.h"
 #include "math/trimesh.h"
 #include "math/types.h"
 
@@ -20,21 +21,21 @@ struct MeshIsolation {
 };
 
 // Reads the mesh file `path` exactly as ReadMeshFile does (same result, same messages), in a
-// forked child process limited by `limits`. Also returns an error message when the child
+// forked child process limited by `limits`. Also returns an error when the child
 // crashes ("the mesh reader crashed on this file (signal 6, SIGABRT)"), runs out of its memory
 // or time budget, or cannot be started. Call it before starting threads: a forked child of a
 // threaded process may deadlock in malloc.
-std::string ReadMeshFileIsolated(const std::string& path, const Vec3& scale, TriMesh* out,
-                                 const MeshIsolation& limits = {});
+Status ReadMeshFileIsolated(const std::string& path, const Vec3& scale, TriMesh* out,
+                            const MeshIsolation& limits = {});
 
-// The runner behind both: `read` (a mesh reader returning "" or an error) in a child process
-// under `limits`; its mesh comes back through a pipe. Exposed for the tests.
-std::string RunMeshReaderIsolated(const std::function<std::string(TriMesh*)>& read,
-                                  TriMesh* out, const MeshIsolation& limits);
+// The runner behind both: `read` (a mesh reader) in a child process under `limits`; its
+// Status and mesh come back through a pipe. Exposed for the tests.
+Status RunMeshReaderIsolated(const std::function<Status(TriMesh*)>& read, TriMesh* out,
+                             const MeshIsolation& limits);
 
 // Same for bytes in memory (ReadMeshFromMemory).
-std::string ReadMeshFromMemoryIsolated(const std::string& bytes, const std::string& extension,
-                                       const Vec3& scale, TriMesh* out,
-                                       const MeshIsolation& limits = {});
+Status ReadMeshFromMemoryIsolated(const std::string& bytes, const std::string& extension,
+                                  const Vec3& scale, TriMesh* out,
+                                  const MeshIsolation& limits = {});
 
 }  // namespace guidesim

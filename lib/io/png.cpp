@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/regular_file.h"
+#include "core/status.h"
 
 namespace guidesim {
 namespace {
@@ -30,26 +31,26 @@ void IgnoreWarning(png_structp, png_const_charp) {}
 
 }  // namespace
 
-std::string EncodePng(const Image& image, std::string* bytes, const PngOptions& options) {
+Status EncodePng(const Image& image, std::string* bytes, const PngOptions& options) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3) {
-    return "invalid image";
+    return Status::Error("invalid image");
   }
   bytes->clear();
   bytes->reserve(static_cast<size_t>(image.width) * image.height);
   std::string error;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, ErrorToMessage,
                                             IgnoreWarning);
-  if (!png) return "out of memory creating PNG writer";
+  if (!png) return Status::Error("out of memory creating PNG writer");
   png_infop info = png_create_info_struct(png);
   if (!info) {
     png_destroy_write_struct(&png, nullptr);
-    return "out of memory creating PNG writer";
+    return Status::Error("out of memory creating PNG writer");
   }
   std::vector<png_bytep> rows(static_cast<size_t>(image.height));
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    return "PNG encoding failed: " + error;
+    return Status::Error("PNG encoding failed: " + error);
   }
   png_set_write_fn(png, bytes, AppendToString, NoFlush);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
@@ -65,24 +66,27 @@ std::string EncodePng(const Image& image, std::string* bytes, const PngOptions& 
   png_write_image(png, rows.data());
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  return {};
+  return OkStatus();
 }
 
-std::string WritePng(const std::string& path, const Image& image, const PngOptions& options) {
+Status WritePng(const std::string& path, const Image& image, const PngOptions& options) {
   std::string bytes;
-  std::string error = EncodePng(image, &bytes, options);
-  if (!error.empty()) return "cannot write '" + path + "': " + error;
+  if (Status s = EncodePng(image, &bytes, options); !s.ok()) {
+    return s.Prefixed("cannot write '" + path + "': ");
+  }
   return WriteFileAtomically(path, bytes);
 }
 
-std::string ReadPng(const std::string& path, Image* image) {
-  std::string error;
-  std::FILE* f = OpenRegularFile(path, &error);
-  if (!f) return "cannot read '" + path + "': " + error;
+Status ReadPng(const std::string& path, Image* image) {
+  std::FILE* f = nullptr;
+  if (Status s = OpenRegularFile(path, &f); !s.ok()) {
+    return s.Prefixed("cannot read '" + path + "': ");
+  }
+  std::string error;  // libpng's message
   unsigned char sig[8];
   if (std::fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
     std::fclose(f);
-    return "'" + path + "' is not a PNG file";
+    return Status::Error("'" + path + "' is not a PNG file");
   }
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, ErrorToMessage,
                                            IgnoreWarning);
@@ -90,13 +94,13 @@ std::string ReadPng(const std::string& path, Image* image) {
   if (!png || !info) {
     if (png) png_destroy_read_struct(&png, nullptr, nullptr);
     std::fclose(f);
-    return "out of memory creating PNG reader";
+    return Status::Error("out of memory creating PNG reader");
   }
   std::vector<png_bytep> rows;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     std::fclose(f);
-    return "cannot read '" + path + "': " + error;
+    return Status::Error("cannot read '" + path + "': " + error);
   }
   png_init_io(png, f);
   png_set_sig_bytes(png, 8);
@@ -116,8 +120,8 @@ std::string ReadPng(const std::string& path, Image* image) {
     if (!why.empty()) {
       png_destroy_read_struct(&png, &info, nullptr);
       std::fclose(f);
-      return "cannot read '" + path + "': its header says " + std::to_string(w) + "x" +
-             std::to_string(h) + " pixels, " + why;
+      return Status::Error("cannot read '" + path + "': its header says " + std::to_string(w) +
+                           "x" + std::to_string(h) + " pixels, " + why);
     }
   }
   png_set_strip_16(png);
@@ -131,7 +135,7 @@ std::string ReadPng(const std::string& path, Image* image) {
   if (png_get_rowbytes(png, info) != static_cast<size_t>(width) * 3) {
     png_destroy_read_struct(&png, &info, nullptr);
     std::fclose(f);
-    return "cannot read '" + path + "': unsupported PNG layout";
+    return Status::Error("cannot read '" + path + "': unsupported PNG layout");
   }
   *image = Image(width, height);
   rows.resize(static_cast<size_t>(height));
@@ -140,7 +144,7 @@ std::string ReadPng(const std::string& path, Image* image) {
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
   std::fclose(f);
-  return {};
+  return OkStatus();
 }
 
 }  // namespace guidesim

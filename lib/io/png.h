@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/image.h"
+#include "core/status.h"
 
 namespace guidesim {
 
@@ -16,19 +17,20 @@ inline constexpr std::uint64_t kMaxPngPixels = std::uint64_t{1} << 26;  // 67,10
 struct PngOptions {
   // zlib level 1 with no row filter: 7.2 ms for a rendered 1280x720 frame here (122 KB),
   // against 9.0 ms with SUB (123 KB), 9.8 ms with UP (166 KB), 23 ms at level 6 (100 KB) and
-  // 21-36 ms with libpng's default filter heuristic (deps-probe.md). See tests/bench/bench_png.
+  // 21-36 ms with libpng's default filter heuristic (measured when libpng was chosen);
+  // tests/bench/bench_png measures levels 1 and 6.
   int compression_level = 1;
 };
 
-// Encodes `image` as an RGB PNG into *bytes. Returns an empty string or an error message.
-std::string EncodePng(const Image& image, std::string* bytes, const PngOptions& options = {});
+// Encodes `image` as an RGB PNG into *bytes.
+Status EncodePng(const Image& image, std::string* bytes, const PngOptions& options = {});
 
-// Writes `image` to `path` atomically (temporary file, then rename). Empty string or error.
-std::string WritePng(const std::string& path, const Image& image, const PngOptions& options = {});
+// Writes `image` to `path` atomically (temporary file, then rename).
+Status WritePng(const std::string& path, const Image& image, const PngOptions& options = {});
 
 // Reads an 8-bit (or 16-bit, reduced) RGB, RGBA, grey or palette PNG into RGB. Only a
 // regular file is read (a FIFO or a device is refused at once), and only up to kMaxPngSide
 // a side and kMaxPngPixels in all.
-std::string ReadPng(const std::string& path, Image* image);
+Status ReadPng(const std::string& path, Image* image);
 
 }  // namespace guidesim

@@ -62,20 +62,22 @@ std::string VideoWriter::FindFfmpeg() {
   return {};
 }
 
-std::string VideoWriter::CheckFolder(const std::string& path) {
+Status VideoWriter::CheckFolder(const std::string& path) {
   const fs::path parent = fs::path(path).parent_path();
   const fs::path dir = parent.empty() ? fs::path(".") : parent;
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
   if (!fs::exists(st)) {
-    return "--video: the folder of '" + path + "', '" + dir.string() +
-           "', does not exist (guidesim creates the frame folder, not the video's)";
+    return Status::Error("--video: the folder of '" + path + "', '" + dir.string() +
+                         "', does not exist (guidesim creates the frame folder, not the video's)");
   }
-  if (!fs::is_directory(st)) return "--video: '" + dir.string() + "' is not a folder";
+  if (!fs::is_directory(st))
+    return Status::Error("--video: '" + dir.string() + "' is not a folder");
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    return "--video: cannot write into '" + dir.string() + "': " + std::strerror(errno);
+    return Status::Error("--video: cannot write into '" + dir.string() +
+                         "': " + std::strerror(errno));
   }
-  return {};
+  return OkStatus();
 }
 
 std::string VideoWriter::ReadLog() const {
@@ -111,12 +113,13 @@ int VideoWriter::Wait() {
   return status;
 }
 
-std::string VideoWriter::Open(const std::string& path, int width, int height, double fps) {
-  if (pipe_) return "video is already open";
+Status VideoWriter::Open(const std::string& path, int width, int height, double fps) {
+  if (pipe_) return Status::Error("video is already open");
   const std::string ffmpeg = FindFfmpeg();
   if (ffmpeg.empty()) {
-    return "--video needs the ffmpeg program, and there is none on PATH (Debian package "
-           "ffmpeg; scripts/install-deps.sh installs it)";
+    return Status::Error(
+        "--video needs the ffmpeg program, and there is none on PATH (Debian package "
+        "ffmpeg; scripts/install-deps.sh installs it)");
   }
   path_ = path;
   width_ = width;
@@ -129,8 +132,8 @@ std::string VideoWriter::Open(const std::string& path, int width, int height, do
     std::string tmpl = (fs::temp_directory_path() / "guidesim-ffmpeg-XXXXXX").string();
     log_fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
     if (log_fd_ < 0) {
-      return "cannot make a log file for ffmpeg in '" + fs::temp_directory_path().string() +
-             "': " + std::strerror(errno);
+      return Status::Error("cannot make a log file for ffmpeg in '" +
+                           fs::temp_directory_path().string() + "': " + std::strerror(errno));
     }
     ::unlink(tmpl.c_str());
   }
@@ -147,7 +150,8 @@ std::string VideoWriter::Open(const std::string& path, int width, int height, do
   argv.push_back(nullptr);
 
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    return Status::Error("cannot start ffmpeg: " + std::string(std::strerror(errno)));
   // ffmpeg reads the frames on its stdin and writes its messages into the log; SIGPIPE,
   // which guidesim ignores, is back to the default for it.
   posix_spawn_file_actions_t actions;
@@ -168,20 +172,21 @@ std::string VideoWriter::Open(const std::string& path, int width, int height, do
   if (e != 0) {
     ::close(fds[1]);
     pid_ = -1;
-    return "cannot start ffmpeg '" + ffmpeg + "': " + std::strerror(e);
+    return Status::Error("cannot start ffmpeg '" + ffmpeg + "': " + std::strerror(e));
   }
   pipe_ = ::fdopen(fds[1], "w");
   if (!pipe_) {
     ::close(fds[1]);
     Wait();
-    return "cannot start ffmpeg: " + std::string(std::strerror(errno));
+    return Status::Error("cannot start ffmpeg: " + std::string(std::strerror(errno)));
   }
-  return {};
+  return OkStatus();
 }
 
-std::string VideoWriter::Write(const Image& image) {
-  if (!pipe_) return "video is not open";
-  if (image.width != width_ || image.height != height_) return "video frame of the wrong size";
+Status VideoWriter::Write(const Image& image) {
+  if (!pipe_) return Status::Error("video is not open");
+  if (image.width != width_ || image.height != height_)
+    return Status::Error("video frame of the wrong size");
   if (std::fwrite(image.rgb.data(), 1, image.rgb.size(), pipe_) != image.rgb.size()) {
     // ffmpeg has gone (or is going): wait for it, so its log is complete, and say why.
     const std::string write_error = std::strerror(errno);
@@ -190,29 +195,30 @@ std::string VideoWriter::Write(const Image& image) {
     const int status = Wait();
     std::remove(tmp_.c_str());
     const std::string why = ReadLog();
-    return "ffmpeg stopped taking frames for '" + path_ + "': " +
-           (why.empty() ? "ffmpeg " + StatusText(status) + " (" + write_error + ")" : why);
+    return Status::Error(
+        "ffmpeg stopped taking frames for '" + path_ +
+        "': " + (why.empty() ? "ffmpeg " + StatusText(status) + " (" + write_error + ")" : why));
   }
-  return {};
+  return OkStatus();
 }
 
-std::string VideoWriter::Close() {
-  if (!pipe_) return "video is not open";
+Status VideoWriter::Close() {
+  if (!pipe_) return Status::Error("video is not open");
   const bool flushed = std::fclose(pipe_) == 0;
   pipe_ = nullptr;
   const int status = Wait();
   if (!flushed || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string why = ReadLog();
     std::remove(tmp_.c_str());
-    return "ffmpeg failed writing '" + path_ + "': " +
-           (why.empty() ? "ffmpeg " + StatusText(status) : why);
+    return Status::Error("ffmpeg failed writing '" + path_ +
+                         "': " + (why.empty() ? "ffmpeg " + StatusText(status) : why));
   }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const std::string e = std::strerror(errno);
     std::remove(tmp_.c_str());
-    return "cannot write '" + path_ + "': " + e;
+    return Status::Error("cannot write '" + path_ + "': " + e);
   }
-  return {};
+  return OkStatus();
 }
 
 }  // namespace guidesim

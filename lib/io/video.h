@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/image.h"
+#include "core/status.h"
 
 namespace guidesim {
 
@@ -17,16 +18,17 @@ class VideoWriter {
   static bool SupportedExtension(const std::string& path);
   // The ffmpeg program on PATH, or an empty string.
   static std::string FindFfmpeg();
-  // Empty when `path`'s folder exists and is writable (checked before anything starts),
-  // else a message naming the folder.
-  static std::string CheckFolder(const std::string& path);
+  // Ok when `path`'s folder exists and is writable (checked before anything starts), else
+  // an error naming the folder.
+  static Status CheckFolder(const std::string& path);
 
   ~VideoWriter();
-  // Starts ffmpeg for frames of width x height at fps. Empty string or an error message.
-  std::string Open(const std::string& path, int width, int height, double fps);
-  std::string Write(const Image& image);
+  // Starts ffmpeg for frames of width x height at fps.
+  Status Open(const std::string& path, int width, int height, double fps);
+  // Pipes one frame to ffmpeg; an error when ffmpeg has stopped taking frames (its message).
+  Status Write(const Image& image);
   // Ends the stream, waits for ffmpeg and renames the file into place.
-  std::string Close();
+  Status Close();
 
  private:
   // ffmpeg's stderr goes to log_fd_, an unlinked temporary file (nothing to clean up).

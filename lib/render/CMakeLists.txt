@@ -1,6 +1,7 @@
 # Offscreen renderer: OSMesa (llvmpipe), OpenGL 3.3 core. Link only OSMesa (never libGL or
 # OpenGL::GL next to it: that breaks GL silently, deps-probe.md).
-add_library(guidesim_render renderer.cpp camera.cpp overlay.cpp tessellate.cpp)
+add_library(guidesim_render renderer.cpp camera.cpp overlay.cpp overlay_builder.cpp
+  tessellate.cpp)
 target_link_libraries(guidesim_render
-  PUBLIC guidesim_scene
+  PUBLIC guidesim_scene guidesim_snapshot
   PRIVATE PkgConfig::OSMESA Threads::Threads guidesim_warnings)

@@ -9,9 +9,13 @@
 // (slightly pulled towards the camera), then contacts, forces and targets on top of
 // everything; (4) blit-resolve into a single-sample FBO, glReadPixels, flip rows to top-down.
 //
-// Meshes are built once in Create, all bodies in one vertex/index buffer, one draw range per
-// body; a frame uploads only per-body uniforms. Nothing depends on time or thread timing, so
-// the same inputs give the same pixels (llvmpipe is deterministic, deps-probe.md).
+// Static meshes are built once in Create, all bodies in one vertex/index buffer, one draw
+// range per body; a rigid frame uploads only per-body uniforms. The per-frame surfaces of a
+// snapshot (FrameSnapshot::meshes) are tessellated like static meshes and streamed into a
+// second vertex/index buffer pair (one VAO made once; the buffers orphaned and refilled each
+// frame that has any), and drawn in place of those bodies' static ranges. Nothing depends on
+// time or thread timing, so the same inputs give the same pixels (llvmpipe is deterministic,
+// deps-probe.md).
 //
 // Threading: a Renderer is not thread-safe. Render() makes its own context current on the
 // calling thread, so one Renderer may be used from any one thread at a time; use one
@@ -128,7 +132,8 @@ void SetColor(GLint location, const Color& c) {
               static_cast<float>(c.b));
 }
 
-GLuint CompileShader(GLenum type, const char* source, const char* name, std::string* error) {
+Status CompileShader(GLenum type, const char* source, const char* name, GLuint* out) {
+  *out = 0;
   const GLuint shader = glCreateShader(type);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
@@ -137,21 +142,20 @@ GLuint CompileShader(GLenum type, const char* source, const char* name, std::str
   if (ok != GL_TRUE) {
     std::array<char, 4096> log{};
     glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    *error = std::string("compiling the ") + name + " shader failed: " + log.data();
     glDeleteShader(shader);
-    return 0;
+    return Status::Error(std::string("compiling the ") + name + " shader failed: " + log.data());
   }
-  return shader;
+  *out = shader;
+  return OkStatus();
 }
 
-GLuint LinkProgram(const char* vertex, const char* fragment, const char* name,
-                   std::string* error) {
-  const GLuint vs = CompileShader(GL_VERTEX_SHADER, vertex, name, error);
-  if (vs == 0) return 0;
-  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, fragment, name, error);
-  if (fs == 0) {
+Status LinkProgram(const char* vertex, const char* fragment, const char* name, GLuint* out) {
+  *out = 0;
+  GLuint vs = 0, fs = 0;
+  if (Status s = CompileShader(GL_VERTEX_SHADER, vertex, name, &vs); !s.ok()) return s;
+  if (Status s = CompileShader(GL_FRAGMENT_SHADER, fragment, name, &fs); !s.ok()) {
     glDeleteShader(vs);
-    return 0;
+    return s;
   }
   const GLuint program = glCreateProgram();
   glAttachShader(program, vs);
@@ -164,11 +168,11 @@ GLuint LinkProgram(const char* vertex, const char* fragment, const char* name,
   if (ok != GL_TRUE) {
     std::array<char, 4096> log{};
     glGetProgramInfoLog(program, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    *error = std::string("linking the ") + name + " program failed: " + log.data();
     glDeleteProgram(program);
-    return 0;
+    return Status::Error(std::string("linking the ") + name + " program failed: " + log.data());
   }
-  return program;
+  *out = program;
+  return OkStatus();
 }
 
 std::string GlErrorText(GLenum code) {
@@ -183,13 +187,43 @@ std::string GlErrorText(GLenum code) {
 }
 
 // Reports (and clears) pending GL errors.
-bool CheckGl(const char* what, std::string* error) {
+Status CheckGl(const char* what) {
   const GLenum code = glGetError();
-  if (code == GL_NO_ERROR) return true;
+  if (code == GL_NO_ERROR) return OkStatus();
   while (glGetError() != GL_NO_ERROR) {
   }
-  *error = std::string(what) + ": " + GlErrorText(code);
-  return false;
+  return Status::Error(std::string(what) + ": " + GlErrorText(code));
+}
+
+// The bounding sphere of mesh->vertices[first_vertex..]: about the centre of their bounding
+// box (radius 0 when there are none).
+void BoundingSphere(const render::TriangleMesh& mesh, size_t first_vertex, Vec3* centre,
+                    double* radius) {
+  *centre = Vec3::Zero();
+  *radius = 0;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (size_t v = first_vertex; v < mesh.vertices.size(); ++v) {
+    const float* p = mesh.vertices[v].position;
+    const Vec3 q(p[0], p[1], p[2]);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  if (first_vertex < mesh.vertices.size()) {
+    *centre = 0.5 * (lo + hi);
+    for (size_t v = first_vertex; v < mesh.vertices.size(); ++v) {
+      const float* p = mesh.vertices[v].position;
+      *radius = std::max(*radius, (Vec3(p[0], p[1], p[2]) - *centre).norm());
+    }
+  }
+}
+
+// Uploads `bytes` into the buffer bound to `target`, orphaning its storage first (a fresh
+// store of the same size, so the driver never waits for the previous frame's draws and can
+// reuse the old one), growing it to twice its size only when `bytes` outgrows it.
+void StreamBuffer(GLenum target, size_t bytes, const void* data, size_t* capacity) {
+  if (bytes > *capacity) *capacity = std::max<size_t>(2 * *capacity, std::max<size_t>(bytes, 4096));
+  glBufferData(target, static_cast<GLsizeiptr>(*capacity), nullptr, GL_STREAM_DRAW);
+  glBufferSubData(target, 0, static_cast<GLsizeiptr>(bytes), data);
 }
 
 // One body's range in the shared index buffer, and what it is drawn with.
@@ -207,6 +241,17 @@ struct Part {
   double checker_size = 1;
   double specular = 0;
   double shininess = 1;
+};
+
+// What one body is drawn with this frame: its static range, or its streamed surface.
+struct DrawItem {
+  const Part* part = nullptr;   // the body and its material
+  bool streamed = false;        // in the stream buffers (else the static ones)
+  GLsizei first_index = 0;
+  GLsizei index_count = 0;
+  bool infinite = false;
+  Vec3 bound_centre{0, 0, 0};
+  double bound_radius = 0;
 };
 
 struct LitUniforms {
@@ -229,17 +274,25 @@ class OsMesaRenderer final : public Renderer {
   OsMesaRenderer(const OsMesaRenderer&) = delete;
   OsMesaRenderer& operator=(const OsMesaRenderer&) = delete;
 
-  bool Init(std::string* error);
-  bool Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) override;
+  Status Init();
+  Status Render(const FrameSnapshot& frame, Image* out) override;
   void SetOverlay(const OverlayData& overlay) override;
-  void AdvanceCamera(const std::vector<BodyPose>& poses) override { camera_.Advance(poses); }
+  void AdvanceCamera(const FrameSnapshot& frame) override {
+    NoteFrameOrder(frame);
+    camera_.Advance(frame.poses);
+  }
 
  private:
-  bool MakeCurrent(std::string* error);
-  bool BuildMeshes(std::string* error);
-  bool BuildPrograms(std::string* error);
-  bool BuildFramebuffers(std::string* error);
+  Status MakeCurrent();
+  Status BuildMeshes();
+  Status BuildPrograms();
+  Status BuildFramebuffers();
   void SetLights();
+  // A camera that follows a body with smoothing needs every frame in order: remembers the
+  // first frame out of order, which the next Render reports.
+  void NoteFrameOrder(const FrameSnapshot& frame);
+  // Checks frame.meshes, tessellates and streams them, and fills items_ in drawing order.
+  Status PrepareFrame(const FrameSnapshot& frame);
   // Fits the shadow frustum to the visible finite bodies and fills the depth map. Returns
   // false when nothing casts a shadow this frame.
   bool ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow_from_world,
@@ -258,12 +311,18 @@ class OsMesaRenderer final : public Renderer {
   std::vector<Part> parts_;
   std::vector<const Part*> draw_order_;      // finite bodies first, planes last (the depth
                                              // test then skips the plane under them)
+  std::vector<DrawItem> items_;              // this frame's, in drawing order (the same rule)
+  bool smoothed_camera_ = false;             // the rig depends on every earlier frame
+  Status order_error_;                       // sticky: a frame given out of order
+  render::TriangleMesh stream_mesh_;         // this frame's surfaces (kept for its capacity)
   Vec3 plane_centre_{0, 0, 0};
   double plane_half_size_ = 100;
   int shadow_light_ = -1;                    // index into the GL light arrays
   Vec3 shadow_light_direction_{0, -1, 0};    // the way the shadow light travels
 
   GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, empty_vao_ = 0;
+  GLuint stream_vao_ = 0, stream_vbo_ = 0, stream_ibo_ = 0;   // made at the first surface
+  size_t stream_vertex_bytes_ = 0, stream_index_bytes_ = 0;   // allocated buffer sizes
   GLuint lit_program_ = 0, depth_program_ = 0, background_program_ = 0;
   LitUniforms lit_{};
   GLint depth_world_from_body_ = -1, depth_clip_from_world_ = -1;
@@ -285,12 +344,13 @@ class OsMesaRenderer final : public Renderer {
 
 OsMesaRenderer::~OsMesaRenderer() {
   if (context_ == nullptr) return;
-  std::string ignored;
-  if (MakeCurrent(&ignored)) {
-    const GLuint buffers[] = {vbo_, ibo_, overlay_line_vbo_, overlay_sprite_vbo_};
-    glDeleteBuffers(4, buffers);
-    const GLuint arrays[] = {vao_, empty_vao_, overlay_line_vao_, overlay_sprite_vao_};
-    glDeleteVertexArrays(4, arrays);
+  if (MakeCurrent().ok()) {
+    const GLuint buffers[] = {vbo_,        ibo_,        overlay_line_vbo_, overlay_sprite_vbo_,
+                              stream_vbo_, stream_ibo_};
+    glDeleteBuffers(6, buffers);
+    const GLuint arrays[] = {vao_, empty_vao_, overlay_line_vao_, overlay_sprite_vao_,
+                             stream_vao_};
+    glDeleteVertexArrays(5, arrays);
     glDeleteProgram(overlay_line_program_);
     glDeleteProgram(overlay_sprite_program_);
     glDeleteProgram(lit_program_);
@@ -306,28 +366,30 @@ OsMesaRenderer::~OsMesaRenderer() {
   OSMesaDestroyContext(context_);
 }
 
-bool OsMesaRenderer::MakeCurrent(std::string* error) {
-  if (OSMesaGetCurrentContext() == context_) return true;
+Status OsMesaRenderer::MakeCurrent() {
+  if (OSMesaGetCurrentContext() == context_) return OkStatus();
   constexpr int kSize = 16;  // we draw into our own FBOs; this buffer only satisfies OSMesa
   context_buffer_.resize(kSize * kSize * 4);
   if (!OSMesaMakeCurrent(context_, context_buffer_.data(), GL_UNSIGNED_BYTE, kSize, kSize)) {
-    *error = "OSMesaMakeCurrent failed";
-    return false;
+    return Status::Error("OSMesaMakeCurrent failed");
   }
-  return true;
+  return OkStatus();
 }
 
-bool OsMesaRenderer::Init(std::string* error) {
+Status OsMesaRenderer::Init() {
   if (options_.width < 1 || options_.height < 1 || options_.width > 8192 ||
       options_.height > 8192) {
-    *error = "render size " + std::to_string(options_.width) + "x" +
-             std::to_string(options_.height) + " is outside 1..8192";
-    return false;
+    return Status::Error("render size " + std::to_string(options_.width) + "x" +
+                         std::to_string(options_.height) + " is outside 1..8192");
   }
   if (options_.samples != 1 && options_.samples != 2 && options_.samples != 4) {
-    *error = "render samples must be 1, 2 or 4, not " + std::to_string(options_.samples);
-    return false;
+    return Status::Error("render samples must be 1, 2 or 4, not " +
+                         std::to_string(options_.samples));
   }
+  const Camera& camera = model_.camera;
+  smoothed_camera_ = camera.follow_moves && camera.follow_smoothing > 0 &&
+                     camera.follow_index >= 0 &&
+                     camera.follow_index < static_cast<int>(model_.bodies.size());
   const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA,
                             OSMESA_DEPTH_BITS, 0,
                             OSMESA_STENCIL_BITS, 0,
@@ -338,18 +400,19 @@ bool OsMesaRenderer::Init(std::string* error) {
                             0};
   context_ = OSMesaCreateContextAttribs(attributes, nullptr);
   if (context_ == nullptr) {
-    *error = "OSMesaCreateContextAttribs failed (OpenGL 3.3 core profile)";
-    return false;
+    return Status::Error("OSMesaCreateContextAttribs failed (OpenGL 3.3 core profile)");
   }
-  if (!MakeCurrent(error)) return false;
+  if (Status s = MakeCurrent(); !s.ok()) return s;
   while (glGetError() != GL_NO_ERROR) {
   }
-  if (!BuildMeshes(error) || !BuildPrograms(error) || !BuildFramebuffers(error)) return false;
+  if (Status s = BuildMeshes(); !s.ok()) return s;
+  if (Status s = BuildPrograms(); !s.ok()) return s;
+  if (Status s = BuildFramebuffers(); !s.ok()) return s;
   SetLights();
-  return CheckGl("setting up the renderer", error);
+  return CheckGl("setting up the renderer");
 }
 
-bool OsMesaRenderer::BuildMeshes(std::string* error) {
+Status OsMesaRenderer::BuildMeshes() {
   // Planes are drawn as a square centred where the camera looks at t = 0.
   const Camera& camera = model_.camera;
   plane_centre_ = camera.look_at;
@@ -368,7 +431,7 @@ bool OsMesaRenderer::BuildMeshes(std::string* error) {
     const size_t first_vertex = mesh.vertices.size();
     part.first_index = static_cast<GLsizei>(mesh.indices.size());
     const Vec3 centre_in_body = body.rotation.conjugate() * (plane_centre_ - body.position);
-    std::string shape_error;
+    Status shape_status;
     if (body.visual) {
       // Render-only geometry, placed in the body frame, drawn instead of the shape.
       const Visual& visual = *body.visual;
@@ -376,34 +439,16 @@ bool OsMesaRenderer::BuildMeshes(std::string* error) {
         render::AppendTriMesh(*visual.mesh.triangles, visual.rotation, visual.position, params,
                               &mesh);
       } else {
-        shape_error = "visual mesh '" + visual.mesh.file +
-                      "' has no triangles (its file was not loaded)";
+        shape_status = Status::Error("visual mesh '" + visual.mesh.file +
+                                     "' has no triangles (its file was not loaded)");
       }
     } else {
-      shape_error = render::AppendShape(body.shape, Quat::Identity(), Vec3::Zero(),
-                                        centre_in_body, params, &mesh, &part.infinite);
+      shape_status = render::AppendShape(body.shape, Quat::Identity(), Vec3::Zero(),
+                                         centre_in_body, params, &mesh, &part.infinite);
     }
-    if (!shape_error.empty()) {
-      *error = "body '" + body.name + "': " + shape_error;
-      return false;
-    }
+    if (!shape_status.ok()) return shape_status.Prefixed("body '" + body.name + "': ");
     part.index_count = static_cast<GLsizei>(mesh.indices.size()) - part.first_index;
-    // Bounding sphere about the centre of the vertices' bounding box.
-    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-    for (size_t v = first_vertex; v < mesh.vertices.size(); ++v) {
-      const float* p = mesh.vertices[v].position;
-      const Vec3 q(p[0], p[1], p[2]);
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-    if (first_vertex < mesh.vertices.size()) {
-      part.bound_centre = 0.5 * (lo + hi);
-      for (size_t v = first_vertex; v < mesh.vertices.size(); ++v) {
-        const float* p = mesh.vertices[v].position;
-        part.bound_radius =
-            std::max(part.bound_radius, (Vec3(p[0], p[1], p[2]) - part.bound_centre).norm());
-      }
-    }
+    BoundingSphere(mesh, first_vertex, &part.bound_centre, &part.bound_radius);
     const bool has_material =
         body.material >= 0 && body.material < static_cast<int>(model_.materials.size());
     const Material& material = has_material ? model_.materials[body.material] : default_material;
@@ -443,26 +488,29 @@ bool OsMesaRenderer::BuildMeshes(std::string* error) {
   const void* normal_offset = reinterpret_cast<const void*>(offsetof(render::Vertex, normal));
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, normal_offset);
   glBindVertexArray(0);
-  return CheckGl("uploading meshes", error);
+  return CheckGl("uploading meshes");
 }
 
-bool OsMesaRenderer::BuildPrograms(std::string* error) {
-  lit_program_ = LinkProgram(render::kLitVertexShader, render::kLitFragmentShader, "lit", error);
-  if (lit_program_ == 0) return false;
-  depth_program_ =
-      LinkProgram(render::kDepthVertexShader, render::kDepthFragmentShader, "depth", error);
-  if (depth_program_ == 0) return false;
-  background_program_ = LinkProgram(render::kBackgroundVertexShader,
-                                    render::kBackgroundFragmentShader, "background", error);
-  if (background_program_ == 0) return false;
+Status OsMesaRenderer::BuildPrograms() {
   const std::string line_vs = render::OverlayVertexShader(render::kOverlayLineVertexMain);
-  overlay_line_program_ = LinkProgram(line_vs.c_str(), render::kOverlayFragmentShader,
-                                      "overlay line", error);
-  if (overlay_line_program_ == 0) return false;
   const std::string sprite_vs = render::OverlayVertexShader(render::kOverlaySpriteVertexMain);
-  overlay_sprite_program_ = LinkProgram(sprite_vs.c_str(), render::kOverlayFragmentShader,
-                                        "overlay sprite", error);
-  if (overlay_sprite_program_ == 0) return false;
+  const struct {
+    const char* vertex;
+    const char* fragment;
+    const char* name;
+    GLuint* program;
+  } programs[] = {
+      {render::kLitVertexShader, render::kLitFragmentShader, "lit", &lit_program_},
+      {render::kDepthVertexShader, render::kDepthFragmentShader, "depth", &depth_program_},
+      {render::kBackgroundVertexShader, render::kBackgroundFragmentShader, "background",
+       &background_program_},
+      {line_vs.c_str(), render::kOverlayFragmentShader, "overlay line", &overlay_line_program_},
+      {sprite_vs.c_str(), render::kOverlayFragmentShader, "overlay sprite",
+       &overlay_sprite_program_},
+  };
+  for (const auto& p : programs) {
+    if (Status s = LinkProgram(p.vertex, p.fragment, p.name, p.program); !s.ok()) return s;
+  }
   for (auto [program, uniforms] : {std::pair{overlay_line_program_, &overlay_line_},
                                    std::pair{overlay_sprite_program_, &overlay_sprite_}}) {
     *uniforms = OverlayUniforms{glGetUniformLocation(program, "uClipFromWorld"),
@@ -487,20 +535,19 @@ bool OsMesaRenderer::BuildPrograms(std::string* error) {
   bg_top_ = glGetUniformLocation(background_program_, "uBackgroundTop");
   bg_bottom_ = glGetUniformLocation(background_program_, "uBackgroundBottom");
   bg_viewport_height_ = glGetUniformLocation(background_program_, "uViewportHeight");
-  return CheckGl("building shader programs", error);
+  return CheckGl("building shader programs");
 }
 
-bool OsMesaRenderer::BuildFramebuffers(std::string* error) {
+Status OsMesaRenderer::BuildFramebuffers() {
   const int w = options_.width, h = options_.height;
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   const int samples = std::min(options_.samples, std::max(1, max_samples));
-  auto complete = [error](const char* what) {
+  auto complete = [](const char* what) {
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status == GL_FRAMEBUFFER_COMPLETE) return true;
-    *error = std::string(what) + " framebuffer is incomplete (status " +
-             std::to_string(status) + ")";
-    return false;
+    if (status == GL_FRAMEBUFFER_COMPLETE) return OkStatus();
+    return Status::Error(std::string(what) + " framebuffer is incomplete (status " +
+                         std::to_string(status) + ")");
   };
 
   glGenFramebuffers(1, &resolve_fbo_);
@@ -516,7 +563,7 @@ bool OsMesaRenderer::BuildFramebuffers(std::string* error) {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                               resolve_depth_);
   }
-  if (!complete("the resolve")) return false;
+  if (Status s = complete("the resolve"); !s.ok()) return s;
 
   if (samples > 1) {
     glGenFramebuffers(1, &msaa_fbo_);
@@ -529,7 +576,7 @@ bool OsMesaRenderer::BuildFramebuffers(std::string* error) {
     glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
-    if (!complete("the multisampled")) return false;
+    if (Status s = complete("the multisampled"); !s.ok()) return s;
   }
 
   // The shadow light: the first directional light with shadows.
@@ -565,11 +612,11 @@ bool OsMesaRenderer::BuildFramebuffers(std::string* error) {
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture_, 0);
     glDrawBuffer(GL_NONE);
     glReadBuffer(GL_NONE);
-    if (!complete("the shadow map")) return false;
+    if (Status s = complete("the shadow map"); !s.ok()) return s;
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   readback_.resize(static_cast<size_t>(w) * h * 4);
-  return CheckGl("creating framebuffers", error);
+  return CheckGl("creating framebuffers");
 }
 
 void OsMesaRenderer::SetLights() {
@@ -624,13 +671,14 @@ bool OsMesaRenderer::ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow
       LookAt(Vec3::Zero(), forward, std::abs(forward.y()) < 0.99 ? Vec3::UnitY() : Vec3::UnitZ());
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   bool any = false;
-  for (const Part& part : parts_) {
-    const BodyPose& pose = poses[part.body];
-    if (!pose.visible || part.infinite || part.index_count == 0) continue;
-    const Vec3 world_centre = pose.rotation.normalized() * part.bound_centre + pose.position;
+  // items_ holds the finite bodies first, in body order.
+  for (const DrawItem& item : items_) {
+    const BodyPose& pose = poses[item.part->body];
+    if (!pose.visible || item.infinite || item.index_count == 0) continue;
+    const Vec3 world_centre = pose.rotation.normalized() * item.bound_centre + pose.position;
     const Vec3 c = (light_from_world * world_centre.homogeneous()).head<3>();
-    lo = lo.cwiseMin(c - Vec3::Constant(part.bound_radius));
-    hi = hi.cwiseMax(c + Vec3::Constant(part.bound_radius));
+    lo = lo.cwiseMin(c - Vec3::Constant(item.bound_radius));
+    hi = hi.cwiseMax(c + Vec3::Constant(item.bound_radius));
     any = true;
   }
   if (!any) return false;
@@ -669,13 +717,18 @@ bool OsMesaRenderer::ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow
   glEnable(GL_DEPTH_CLAMP);
   glUseProgram(depth_program_);
   SetMatrix(depth_clip_from_world_, clip_from_world);
-  glBindVertexArray(vao_);
-  for (const Part& part : parts_) {
-    const BodyPose& pose = poses[part.body];
-    if (!pose.visible || part.infinite || part.index_count == 0) continue;
+  GLuint bound_vao = 0;
+  for (const DrawItem& item : items_) {
+    const BodyPose& pose = poses[item.part->body];
+    if (!pose.visible || item.infinite || item.index_count == 0) continue;
+    const GLuint vao = item.streamed ? stream_vao_ : vao_;
+    if (vao != bound_vao) {
+      glBindVertexArray(vao);
+      bound_vao = vao;
+    }
     SetMatrix(depth_world_from_body_, WorldFromBody(pose));
-    glDrawElements(GL_TRIANGLES, part.index_count, GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(sizeof(std::uint32_t) * part.first_index));
+    glDrawElements(GL_TRIANGLES, item.index_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(sizeof(std::uint32_t) * item.first_index));
   }
   glDisable(GL_DEPTH_CLAMP);
   glDisable(GL_POLYGON_OFFSET_FILL);
@@ -683,13 +736,125 @@ bool OsMesaRenderer::ShadowPass(const std::vector<BodyPose>& poses, Mat4* shadow
   return true;
 }
 
-bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std::string* error) {
-  if (poses.size() != model_.bodies.size()) {
-    *error = "Render got " + std::to_string(poses.size()) + " poses for " +
-             std::to_string(model_.bodies.size()) + " bodies";
-    return false;
+void OsMesaRenderer::NoteFrameOrder(const FrameSnapshot& frame) {
+  if (!smoothed_camera_ || !order_error_.ok()) return;
+  const std::int64_t expected = static_cast<std::int64_t>(camera_.frame()) + 1;
+  if (frame.frame != expected) {
+    order_error_ = Status::Error(
+        "the renderer got frame " + std::to_string(frame.frame) + " where frame " +
+        std::to_string(expected) +
+        " was due: a camera that follows a body with smoothing must see every frame from 0, "
+        "in order (the frames not drawn through AdvanceCamera)");
   }
-  if (!MakeCurrent(error)) return false;
+}
+
+Status OsMesaRenderer::PrepareFrame(const FrameSnapshot& frame) {
+  const std::string at = "frame " + std::to_string(frame.frame) + ": ";
+  const int bodies = static_cast<int>(model_.bodies.size());
+  // The totals first: cheap, and a limit past which the checks below would take long.
+  size_t triangles = 0, vertices = 0;
+  for (const BodyMesh& m : frame.meshes) {
+    triangles += m.mesh.triangles.size();
+    vertices += m.mesh.vertices.size();
+  }
+  if (triangles > kMaxFrameMeshTriangles || vertices > kMaxFrameMeshVertices) {
+    const bool too_many_triangles = triangles > kMaxFrameMeshTriangles;
+    return Status::Error(
+        at + "the per-frame meshes hold " +
+        std::to_string(too_many_triangles ? triangles : vertices) +
+        (too_many_triangles ? " triangles" : " vertices") + " in all; the limit is " +
+        std::to_string(too_many_triangles ? kMaxFrameMeshTriangles : kMaxFrameMeshVertices));
+  }
+  int previous = -1;
+  for (const BodyMesh& m : frame.meshes) {
+    if (m.body < 0 || m.body >= bodies) {
+      return Status::Error(at + "a per-frame mesh names body " + std::to_string(m.body) +
+                           ", but the scene has " + std::to_string(bodies) + " bodies");
+    }
+    const std::string name = "body '" + model_.bodies[static_cast<size_t>(m.body)].name + "'";
+    if (m.body == previous) return Status::Error(at + name + " has two per-frame meshes");
+    if (m.body < previous) {
+      return Status::Error(at + "the per-frame meshes are not in body order (" + name +
+                           " after body '" +
+                           model_.bodies[static_cast<size_t>(previous)].name + "')");
+    }
+    previous = m.body;
+    if (Status s = render::CheckTriMesh(m.mesh); !s.ok()) {
+      return s.Prefixed(at + name + ": per-frame mesh: ");
+    }
+  }
+
+  items_.clear();
+  if (frame.meshes.empty()) {
+    for (const Part* part : draw_order_) {
+      items_.push_back({part, false, part->first_index, part->index_count, part->infinite,
+                        part->bound_centre, part->bound_radius});
+    }
+    return OkStatus();
+  }
+
+  // Tessellated as static meshes are, in the body frame; streamed into the second buffers.
+  const render::TessellationParams params;
+  stream_mesh_.vertices.clear();
+  stream_mesh_.indices.clear();
+  std::vector<DrawItem> by_body(parts_.size());
+  for (size_t i = 0; i < parts_.size(); ++i) {
+    const Part& part = parts_[i];
+    by_body[i] = {&part, false, part.first_index, part.index_count, part.infinite,
+                  part.bound_centre, part.bound_radius};
+  }
+  for (const BodyMesh& m : frame.meshes) {
+    DrawItem& item = by_body[static_cast<size_t>(m.body)];
+    const size_t first_vertex = stream_mesh_.vertices.size();
+    item.streamed = true;
+    item.infinite = false;
+    item.first_index = static_cast<GLsizei>(stream_mesh_.indices.size());
+    render::AppendTriMesh(m.mesh, Quat::Identity(), Vec3::Zero(), params, &stream_mesh_);
+    item.index_count = static_cast<GLsizei>(stream_mesh_.indices.size()) - item.first_index;
+    BoundingSphere(stream_mesh_, first_vertex, &item.bound_centre, &item.bound_radius);
+  }
+  for (const DrawItem& item : by_body) {
+    if (!item.infinite) items_.push_back(item);
+  }
+  for (const DrawItem& item : by_body) {
+    if (item.infinite) items_.push_back(item);
+  }
+
+  if (stream_vao_ == 0) {
+    glGenVertexArrays(1, &stream_vao_);
+    glGenBuffers(1, &stream_vbo_);
+    glGenBuffers(1, &stream_ibo_);
+    glBindVertexArray(stream_vao_);
+    glBindBuffer(GL_ARRAY_BUFFER, stream_vbo_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, stream_ibo_);  // kept by the VAO
+    constexpr GLsizei kStride = sizeof(render::Vertex);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
+    glEnableVertexAttribArray(1);
+    const void* normal_offset = reinterpret_cast<const void*>(offsetof(render::Vertex, normal));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, normal_offset);
+  }
+  glBindVertexArray(stream_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, stream_vbo_);
+  StreamBuffer(GL_ARRAY_BUFFER, stream_mesh_.vertices.size() * sizeof(render::Vertex),
+               stream_mesh_.vertices.data(), &stream_vertex_bytes_);
+  StreamBuffer(GL_ELEMENT_ARRAY_BUFFER, stream_mesh_.indices.size() * sizeof(std::uint32_t),
+               stream_mesh_.indices.data(), &stream_index_bytes_);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  return CheckGl("streaming the per-frame meshes");
+}
+
+Status OsMesaRenderer::Render(const FrameSnapshot& frame, Image* out) {
+  const std::vector<BodyPose>& poses = frame.poses;
+  if (poses.size() != model_.bodies.size()) {
+    return Status::Error("the renderer got " + std::to_string(poses.size()) +
+                         " poses for " + std::to_string(model_.bodies.size()) + " bodies");
+  }
+  NoteFrameOrder(frame);
+  if (!order_error_.ok()) return order_error_;
+  if (Status s = MakeCurrent(); !s.ok()) return s;
+  if (Status s = PrepareFrame(frame); !s.ok()) return s;
   const int w = options_.width, h = options_.height;
 
   // Camera: fixed, aimed at a followed body, or moving with it (camera.h).
@@ -731,11 +896,16 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   const double edge = plane_half_size_ - (camera.eye - plane_centre_).norm();
   const float fog_start = static_cast<float>(std::max(0.3 * plane_half_size_, 0.35 * edge));
   const float fog_end = static_cast<float>(std::max(0.9 * edge, fog_start + 1.0));
-  glBindVertexArray(vao_);
-  for (const Part* part_ptr : draw_order_) {
-    const Part& part = *part_ptr;
+  GLuint bound_vao = 0;
+  for (const DrawItem& item : items_) {
+    const Part& part = *item.part;
     const BodyPose& pose = poses[part.body];
-    if (!pose.visible || part.index_count == 0) continue;
+    if (!pose.visible || item.index_count == 0) continue;
+    const GLuint vao = item.streamed ? stream_vao_ : vao_;
+    if (vao != bound_vao) {
+      glBindVertexArray(vao);
+      bound_vao = vao;
+    }
     const Mat4 world_from_body = WorldFromBody(pose);
     SetMatrix(lit_.world_from_body, world_from_body);
     // Static bodies carry the checkerboard in world axes, moving ones in their own frame
@@ -748,15 +918,15 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
     glUniform1f(lit_.checker_size, static_cast<float>(part.checker_size));
     glUniform1f(lit_.specular, static_cast<float>(part.specular));
     glUniform1f(lit_.shininess, static_cast<float>(part.shininess));
-    glUniform2f(lit_.fog_range, part.infinite ? fog_start : 0.f, part.infinite ? fog_end : 0.f);
+    glUniform2f(lit_.fog_range, item.infinite ? fog_start : 0.f, item.infinite ? fog_end : 0.f);
     // Closed meshes cull their back faces; planes are drawn from both sides.
-    if (part.infinite) {
+    if (item.infinite) {
       glDisable(GL_CULL_FACE);
     } else {
       glEnable(GL_CULL_FACE);
     }
-    glDrawElements(GL_TRIANGLES, part.index_count, GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(sizeof(std::uint32_t) * part.first_index));
+    glDrawElements(GL_TRIANGLES, item.index_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(sizeof(std::uint32_t) * item.first_index));
   }
   // The background triangle lies on the far plane: drawn last with LEQUAL, it fills only
   // the pixels no body covered.
@@ -787,7 +957,7 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
-  if (!CheckGl("rendering a frame", error)) return false;
+  if (Status s = CheckGl("rendering a frame"); !s.ok()) return s;
   if (out->width != w || out->height != h ||
       out->rgb.size() != static_cast<size_t>(w) * static_cast<size_t>(h) * 3) {
     *out = Image(w, h);  // also after the caller moved the last frame's pixels away
@@ -801,7 +971,7 @@ bool OsMesaRenderer::Render(const std::vector<BodyPose>& poses, Image* out, std:
       dst[3 * x + 2] = src[4 * x + 2];
     }
   }
-  return true;
+  return OkStatus();
 }
 
 void OsMesaRenderer::SetOverlay(const OverlayData& overlay) {
@@ -909,11 +1079,13 @@ void OsMesaRenderer::DrawOverlay(const Mat4& clip_from_world, const Vec3& camera
 
 }  // namespace
 
-std::unique_ptr<Renderer> Renderer::Create(const Model& model, const RenderOptions& options,
-                                           std::string* error) {
+Status Renderer::Create(const Model& model, const RenderOptions& options,
+                        std::unique_ptr<Renderer>* out) {
+  out->reset();
   auto renderer = std::make_unique<OsMesaRenderer>(model, options);
-  if (!renderer->Init(error)) return nullptr;
-  return renderer;
+  if (Status s = renderer->Init(); !s.ok()) return s;
+  *out = std::move(renderer);
+  return OkStatus();
 }
 
 }  // namespace guidesim

@@ -1,6 +1,8 @@
 #include "render/tessellate.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <utility>
 
 namespace guidesim::render {
@@ -175,50 +177,87 @@ void AppendTriMesh(const TriMesh& triangles, const Quat& body_from_shape_rotatio
   }
 }
 
-std::string AppendShape(const Shape& shape, const Quat& body_from_shape_rotation,
-                        const Vec3& body_from_shape_translation, const Vec3& plane_centre,
-                        const TessellationParams& params, TriangleMesh* mesh, bool* has_plane) {
+namespace {
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+}  // namespace
+
+Status CheckTriMesh(const TriMesh& triangles) {
+  const std::vector<Vec3>& vertices = triangles.vertices;
+  for (size_t v = 0; v < vertices.size(); ++v) {
+    const Vec3& p = vertices[v];
+    const bool finite = p.allFinite();
+    if (!finite || p.cwiseAbs().maxCoeff() > kMaxFrameMeshCoordinate) {
+      const std::string what =
+          finite ? "has a coordinate past the limit of " +
+                       std::to_string(static_cast<long long>(kMaxFrameMeshCoordinate)) + " m"
+                 : std::string("is not finite");
+      return Status::Error("vertex " + std::to_string(v) + " " + what + " (" + Number(p.x()) +
+                           ", " + Number(p.y()) + ", " + Number(p.z()) + ")");
+    }
+  }
+  for (size_t f = 0; f < triangles.triangles.size(); ++f) {
+    for (const int k : triangles.triangles[f]) {
+      if (k < 0 || static_cast<size_t>(k) >= vertices.size()) {
+        return Status::Error("triangle " + std::to_string(f) + " refers to vertex " +
+                             std::to_string(k) + ", but the mesh has " +
+                             std::to_string(vertices.size()) + " vertices");
+      }
+    }
+  }
+  return OkStatus();
+}
+
+Status AppendShape(const Shape& shape, const Quat& body_from_shape_rotation,
+                   const Vec3& body_from_shape_translation, const Vec3& plane_centre,
+                   const TessellationParams& params, TriangleMesh* mesh, bool* has_plane) {
   MeshWriter out(body_from_shape_rotation, body_from_shape_translation, mesh);
   switch (shape.kind) {
     case ShapeKind::kSphere:
       AddCapsule(shape.radius, 0, params, &out);
-      return "";
+      return OkStatus();
     case ShapeKind::kCapsule:
       AddCapsule(shape.radius, 0.5 * shape.length, params, &out);
-      return "";
+      return OkStatus();
     case ShapeKind::kCylinder:
       AddCylinder(shape.radius, 0.5 * shape.length, params, &out);
-      return "";
+      return OkStatus();
     case ShapeKind::kBox:
       AddBox(shape.size, &out);
-      return "";
+      return OkStatus();
     case ShapeKind::kPlane: {
       // plane_centre is in the body frame; the plane itself is given in the shape frame.
       const Vec3 centre_in_shape =
           body_from_shape_rotation.conjugate() * (plane_centre - body_from_shape_translation);
       AddPlane(shape.normal, shape.offset, centre_in_shape, params.plane_half_size, &out);
       *has_plane = true;
-      return "";
+      return OkStatus();
     }
     case ShapeKind::kMesh:
       if (!shape.mesh.triangles || shape.mesh.triangles->triangles.empty()) {
-        return "mesh '" + shape.mesh.file + "' has no triangles (its file was not loaded)";
+        return Status::Error("mesh '" + shape.mesh.file +
+                             "' has no triangles (its file was not loaded)");
       }
       AppendTriMesh(*shape.mesh.triangles, body_from_shape_rotation, body_from_shape_translation,
                     params, mesh);
-      return "";
+      return OkStatus();
     case ShapeKind::kCompound:
       for (const ShapeChild& child : shape.children) {
         const Quat rotation = body_from_shape_rotation * child.rotation;
         const Vec3 translation =
             body_from_shape_rotation * child.position + body_from_shape_translation;
-        std::string error = AppendShape(child.shape, rotation, translation, plane_centre,
-                                        params, mesh, has_plane);
-        if (!error.empty()) return error;
+        const Status status = AppendShape(child.shape, rotation, translation, plane_centre,
+                                          params, mesh, has_plane);
+        if (!status.ok()) return status;
       }
-      return "";
+      return OkStatus();
   }
-  return "unknown shape kind";
+  return Status::Error("unknown shape kind");
 }
 
 }  // namespace guidesim::render

@@ -21,6 +21,7 @@
 #include <system_error>
 
 #include "core/regular_file.h"
+#include "core/status.h"
 #include "io/mesh.h"
 #include "io/mesh_isolation.h"
 #include "scene/yaml_reader.h"
@@ -180,12 +181,12 @@ class SceneReader {
   // Meshes read so far, by resolved file and scale: a file used by many bodies is read, checked
   // and hulled once, and its geometry shared.
   struct CachedMesh {
-    std::string error;  // from ReadMeshFile
+    Status read;  // from ReadMeshFileIsolated
     std::shared_ptr<const TriMesh> triangles;
     MeshTopology topology;
     bool hull_done = false;
-    std::string hull_error;
-    std::shared_ptr<const TriMesh> hull;
+    Status hull;  // from ConvexHull
+    std::shared_ptr<const TriMesh> hull_mesh;
   };
   std::map<std::pair<std::string, std::array<double, 3>>, CachedMesh> mesh_cache_;
   std::vector<std::string> asset_dirs_;  // searched after base_dir_ for relative mesh files
@@ -374,7 +375,7 @@ void SceneReader::CheckMass(const MapView& map, const Body& b) {
 void SceneReader::CheckCounts() {
   if (!counts_ok_) return;
   const Val& at = *duration_val_;
-  const double frames = std::floor(m_.duration * m_.fps + 1e-9) + 1;
+  const double frames = FramesFor(m_.duration, m_.fps);
   if (frames > static_cast<double>(limits::kMaxFrames)) {
     r_.Error(at, "gives " + FormatCount(frames) + " frames (duration " + G(m_.duration) +
                      " s at " + G(m_.fps) + " fps); the limit is " +
@@ -390,7 +391,7 @@ void SceneReader::CheckCounts() {
     }
     return;
   }
-  const double steps = std::ceil(m_.duration / m_.timestep - 1e-9);
+  const double steps = StepsFor(m_.duration, m_.timestep);
   if (steps > static_cast<double>(limits::kMaxTimesteps)) {
     r_.Error(at, "gives " + FormatCount(steps) + " timesteps (duration " + G(m_.duration) +
                      " s / timestep " + G(m_.timestep) + " s); the limit is " +
@@ -1064,15 +1065,15 @@ bool SceneReader::LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc,
     auto mesh = std::make_shared<TriMesh>();
     // In a child process: what assimp does on a damaged file (abort, loop, allocate
     // gigabytes) becomes an error about the file (io/mesh_isolation.h).
-    cached.error = ReadMeshFileIsolated(out.file, out.scale, mesh.get());
-    if (cached.error.empty()) {
+    cached.read = ReadMeshFileIsolated(out.file, out.scale, mesh.get());
+    if (cached.read.ok()) {
       cached.topology = CheckTopology(*mesh);
       if (cached.topology.closed() && SignedVolume(*mesh) < 0) FlipTriangles(mesh.get());
       cached.triangles = std::move(mesh);
     }
   }
-  if (!cached.error.empty()) {
-    r_.ErrorInItem(v, mesh_loc, what + cached.error);
+  if (!cached.read.ok()) {
+    r_.ErrorInItem(v, mesh_loc, what + cached.read.message());
     return false;
   }
   const MeshTopology& topology = cached.topology;
@@ -1101,16 +1102,16 @@ bool SceneReader::LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc,
     if (!cached.hull_done) {
       cached.hull_done = true;
       auto hull = std::make_shared<TriMesh>();
-      cached.hull_error = ConvexHull(cached.triangles->vertices, hull.get());
-      if (cached.hull_error.empty()) cached.hull = std::move(hull);
+      cached.hull = ConvexHull(cached.triangles->vertices, hull.get());
+      if (cached.hull.ok()) cached.hull_mesh = std::move(hull);
     }
-    if (!cached.hull_error.empty()) {
+    if (!cached.hull.ok()) {
       r_.ErrorInItem(v, mesh_loc,
-                     what + "cannot be used with collision: hull: " + cached.hull_error +
+                     what + "cannot be used with collision: hull: " + cached.hull.message() +
                          (dynamic ? "" : "; a static body can use collision: mesh"));
       return false;
     }
-    out.hull = cached.hull;
+    out.hull = cached.hull_mesh;
   }
   out.triangles = cached.triangles;
   return true;
@@ -1433,9 +1434,9 @@ LoadResult LoadScene(const std::string& path, const LoadOptions& options) {
   // Only a regular file of bounded size: a directory, a FIFO (which would block) or a device
   // such as /dev/zero (which never ends) is refused before reading (core/regular_file.h).
   std::string text;
-  const std::string why = ReadRegularFile(
-      path, static_cast<std::uint64_t>(scene_internal::kMaxSceneBytes), &text);
-  if (!why.empty()) return fail(why);
+  const Status read =
+      ReadRegularFile(path, static_cast<std::uint64_t>(scene_internal::kMaxSceneBytes), &text);
+  if (!read.ok()) return fail(read.message());
   const std::string base_dir = fs::path(path).parent_path().string();
   return LoadFromText(text, path, base_dir, options);
 }

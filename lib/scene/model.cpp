@@ -23,20 +23,21 @@ std::string Num(double v) {
 
 }  // namespace
 
+double FramesFor(double duration, double fps) { return std::floor(duration * fps + 1e-9) + 1; }
+
+double StepsFor(double duration, double timestep) {
+  return timestep > 0 ? std::ceil(duration / timestep - 1e-9) : 0;
+}
+
 std::int64_t Model::FrameCount64() const {
-  // The small epsilon keeps e.g. 0.7 s * 30 fps at 21, not 20.999...
-  const double frames = std::floor(duration * fps + 1e-9) + 1;
-  return std::max<std::int64_t>(1, Saturate(frames, INT64_MAX));
+  return std::max<std::int64_t>(1, Saturate(FramesFor(duration, fps), INT64_MAX));
 }
 
 int Model::FrameCount() const {
   return static_cast<int>(std::min<std::int64_t>(FrameCount64(), INT_MAX));
 }
 
-std::int64_t Model::StepCount() const {
-  if (!(timestep > 0)) return 0;
-  return Saturate(std::ceil(duration / timestep - 1e-9), INT64_MAX);
-}
+std::int64_t Model::StepCount() const { return Saturate(StepsFor(duration, timestep), INT64_MAX); }
 
 int Model::FindBody(const std::string& body_name) const {
   for (size_t i = 0; i < bodies.size(); ++i) {
@@ -57,7 +58,7 @@ std::string FormatCount(double count) {
 
 std::optional<Diagnostic> CheckCsvRows(const Model& model) {
   // In double: (steps + 1) x bodies may overflow int64 for a model built in code.
-  const double steps = model.timestep > 0 ? std::ceil(model.duration / model.timestep - 1e-9) : 0;
+  const double steps = StepsFor(model.duration, model.timestep);
   const double rows = (std::max(steps, 0.0) + 1) * static_cast<double>(model.bodies.size());
   if (rows <= static_cast<double>(limits::kMaxCsvRows)) return std::nullopt;
   return Diagnostic{model.duration_loc,

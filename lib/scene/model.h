@@ -57,7 +57,7 @@ struct Material {
 enum class ShapeKind { kSphere, kBox, kCapsule, kCylinder, kPlane, kMesh, kCompound };
 
 struct MeshRef {
-  std::string file;              // path resolved against the scene file's folder
+  std::string file;              // the file found: the scene's folder, then the asset folders
   Vec3 scale{1, 1, 1};
   enum class Collision { kHull, kMesh } collision = Collision::kHull;
   // Geometry read from `file` when the scene is loaded, scaled, in the body (or visual) frame.
@@ -217,6 +217,13 @@ struct Model {
   // Index of the body called `name`, or -1.
   int FindBody(const std::string& body_name) const;
 };
+
+// The formulas behind FrameCount() and StepCount(), in double and not saturated, for the
+// limit checks and their messages (the loader's included): one place for each formula.
+// floor(duration * fps + 1e-9) + 1 (the epsilon keeps 0.7 s * 30 fps at 21 frames, not 20).
+double FramesFor(double duration, double fps);
+// ceil(duration / timestep - 1e-9); 0 unless timestep > 0.
+double StepsFor(double duration, double timestep);
 
 // The error for `simulate --csv` when the telemetry would have more than limits::kMaxCsvRows
 // rows ((StepCount() + 1) x bodies), at the `duration` value; nullopt when within the limit.

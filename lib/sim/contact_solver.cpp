@@ -1,7 +1,5 @@
 #include "sim/contact_solver.h"
 
-#include "sim/soft.h"
-
 #include <algorithm>
 #include <cmath>
 
@@ -22,36 +20,28 @@ double EffectiveMass(const SolverBody& a, const Vec3& ra, const SolverBody& b, c
   return k > 0 ? 1.0 / k : 0.0;
 }
 
-// Applies -P to a at ra and +P to b at rb.
-void ApplyImpulse(SolverBody& a, const Vec3& ra, SolverBody& b, const Vec3& rb, const Vec3& P) {
-  if (a.inv_mass > 0) {
-    a.v -= a.inv_mass * P;
-    a.w -= a.inv_inertia * ra.cross(P);
-  }
-  if (b.inv_mass > 0) {
-    b.v += b.inv_mass * P;
-    b.w += b.inv_inertia * rb.cross(P);
-  }
-}
-
-Vec3 RelativeVelocity(const SolverBody& a, const Vec3& ra, const SolverBody& b, const Vec3& rb) {
-  return (b.v + b.w.cross(rb)) - (a.v + a.w.cross(ra));
-}
-
-
 constexpr double kWarmStartMatch = 0.02;  // material points this close are the same (unit: m)
+
+// The soft step's coefficients of a contact's spring over a substep h. Box2D's rule: the
+// spring may not be faster than a quarter of the substep rate.
+Softness ContactSpring(const ContactSoftness& s, double h) {
+  return MakeSoft(std::min(s.hertz, 0.25 / h), s.damping_ratio, h);
+}
 
 }  // namespace
 
 void ContactSolver::Prepare(const std::vector<Contact>& contacts,
                             const std::vector<SolverBody>& bodies,
                             const std::vector<double>& friction,
-                            const std::vector<double>& restitution) {
-  previous_.swap(contacts_);
+                            const std::vector<double>& restitution,
+                            const std::vector<ContactImpulse>& previous, double h,
+                            const std::vector<ContactSoftness>* softness) {
   contacts_.clear();
   contacts_.reserve(contacts.size());
+  const Softness rigid = ContactSpring(settings_.softness, h);
   size_t prev = 0;  // both lists are sorted by (a, b): walk them together
-  for (const Contact& c : contacts) {
+  for (size_t index = 0; index < contacts.size(); ++index) {
+    const Contact& c = contacts[index];
     const SolverBody& A = bodies[static_cast<size_t>(c.body_a)];
     const SolverBody& B = bodies[static_cast<size_t>(c.body_b)];
     SolverContact s;
@@ -70,20 +60,22 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
     const size_t ia = static_cast<size_t>(c.body_a), ib = static_cast<size_t>(c.body_b);
     s.friction = std::sqrt(friction[ia] * friction[ib]);
     s.restitution = std::max(restitution[ia], restitution[ib]);
+    s.soft = softness && !((*softness)[index] == settings_.softness)
+                 ? ContactSpring((*softness)[index], h)
+                 : rigid;
     // Warm start from the previous timestep's contact at the same material point.
-    auto before = [&](const SolverContact& p) {
+    auto before = [&](const ContactImpulse& p) {
       return p.a < s.a || (p.a == s.a && p.b < s.b);
     };
-    while (prev < previous_.size() && before(previous_[prev])) ++prev;
-    for (size_t k = prev; k < previous_.size() && previous_[k].a == s.a && previous_[k].b == s.b;
+    while (prev < previous.size() && before(previous[prev])) ++prev;
+    for (size_t k = prev; k < previous.size() && previous[k].a == s.a && previous[k].b == s.b;
          ++k) {
-      const SolverContact& p = previous_[k];
+      const ContactImpulse& p = previous[k];
       if ((p.ca_local - s.ca_local).norm() < kWarmStartMatch &&
           (p.cb_local - s.cb_local).norm() < kWarmStartMatch && p.n.dot(s.n) > 0.95) {
         s.lambda_n = p.lambda_n;
-        const Vec3 tangential = p.lambda_t1 * p.t1 + p.lambda_t2 * p.t2;
-        s.lambda_t1 = tangential.dot(s.t1);
-        s.lambda_t2 = tangential.dot(s.t2);
+        s.lambda_t1 = p.lambda_t.dot(s.t1);
+        s.lambda_t2 = p.lambda_t.dot(s.t2);
         break;
       }
     }
@@ -101,10 +93,8 @@ void ContactSolver::WarmStart(std::vector<SolverBody>* bodies) const {
 }
 
 void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
-  // Box2D's rule: the spring may not be faster than a quarter of the substep rate.
-  const Softness soft =
-      MakeSoft(std::min(settings_.contact_hertz, 0.25 / h), settings_.damping_ratio, h);
   for (SolverContact& c : contacts_) {
+    const Softness& soft = c.soft;
     SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
     // Current separation of the two material points along the normal.
@@ -164,6 +154,21 @@ void ContactSolver::Restitution(std::vector<SolverBody>* bodies) {
     c.lambda_n = new_n;
     c.approach_speed = 0;  // done
     if (applied != 0) ApplyImpulse(A, c.ra, B, c.rb, applied * c.n);
+  }
+}
+
+void ContactSolver::SaveImpulses(std::vector<ContactImpulse>* out) const {
+  out->resize(contacts_.size());
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    const SolverContact& c = contacts_[k];
+    ContactImpulse& p = (*out)[k];
+    p.a = c.a;
+    p.b = c.b;
+    p.n = c.n;
+    p.ca_local = c.ca_local;
+    p.cb_local = c.cb_local;
+    p.lambda_n = c.lambda_n;
+    p.lambda_t = c.lambda_t1 * c.t1 + c.lambda_t2 * c.t2;
   }
 }
 

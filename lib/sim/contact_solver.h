@@ -4,31 +4,46 @@
 // forms of the paper's "displacement constraints": every substep corrects the bodies' motion
 // for the contacts found at the start of the timestep. docs/physics.md says why this one.
 //
-// Per timestep: Prepare (material points, effective masses, warm-start impulses matched
-// from the previous timestep). Per substep, after the velocity kick:
-//   WarmStart  re-apply the accumulated impulses
-//   Solve      normal: a soft constraint that pushes out penetration (spring of
-//              kContactHertz, critically over-damped) and lets speculative contacts close
-//              exactly their gap; friction: Coulomb, |lambda_t| <= mu lambda_n
+// Per timestep: Prepare (material points, effective masses, each contact's softness, and the
+// warm-start impulses matched from the previous timestep's, State::contact_impulses). Per
+// substep, after the velocity kick:
+//   WarmStart    re-apply the accumulated impulses
+//   Solve        normal: a soft constraint that pushes out penetration (a spring of the
+//                contact's hertz and damping ratio, by default kContactHertz critically
+//                over-damped) and lets speculative contacts close exactly their gap;
+//                friction: Coulomb, |lambda_t| <= mu lambda_n
 //   (positions are integrated by the world)
-//   Relax      the same without the push-out bias, so it adds no energy
-// After the last substep: Restitution, -e times the approach velocity at the timestep start.
+//   Solve again  without the push-out bias (the relax sweep), so it adds no energy
+//   Restitution  once per impact, in the substep of its first push: -e times the approach
+//                velocity the contact had then
+// At the end of the timestep, SaveImpulses keeps what warm-starts the next one.
 #include <cstdint>
 #include <vector>
 
 #include "collision/collision.h"
 #include "math/types.h"
+#include "sim/soft.h"
+#include "sim/solver_body.h"
 
 namespace guidesim {
 
-// What the solver needs of one body.
-struct SolverBody {
-  double inv_mass = 0;             // (unit: 1/kg); 0 for static or inactive bodies
-  Mat3 inv_inertia = Mat3::Zero(); // world, about the centre of mass (unit: 1/(kg m^2))
-  Vec3 x{0, 0, 0};                 // centre of mass, world (unit: m)
-  Quat q = Quat::Identity();       // worldFromBody
-  Vec3 v{0, 0, 0};                 // (unit: m/s)
-  Vec3 w{0, 0, 0};                 // (unit: rad/s)
+// The stiffness and damping of one contact's push-out spring (the soft step's b2MakeSoft).
+// Rigid contacts all use ContactSolverSettings' values; a contact model of its own (the
+// implicit deformable bodies) gives each contact, or each patch, its own.
+struct ContactSoftness {
+  double hertz = 60;             // spring frequency, capped at a quarter of the substep rate (Hz)
+  double damping_ratio = 10;     // heavily over-damped: no bounce from the push-out
+  bool operator==(const ContactSoftness&) const = default;
+};
+
+// What a timestep's contact leaves for the next one to warm-start from: state
+// (State::contact_impulses), in the order of the contacts (sorted by body pair).
+struct ContactImpulse {
+  int a = -1, b = -1;
+  Vec3 n{0, 1, 0};               // the contact's normal (world)
+  Vec3 ca_local{0, 0, 0}, cb_local{0, 0, 0};  // material points, body frames (m)
+  double lambda_n = 0;           // normal impulse (N s)
+  Vec3 lambda_t{0, 0, 0};        // tangential impulse, world (N s)
 };
 
 struct SolverContact {
@@ -47,15 +62,15 @@ struct SolverContact {
   double tangent_mass1 = 0, tangent_mass2 = 0;
   double friction = 0.5;           // the pair's combined coefficient (geometric mean)
   double restitution = 0;          // the pair's combined coefficient (the larger)
-  double approach_speed = 0;       // relative normal velocity at the timestep start (m/s)
+  double approach_speed = 0;       // relative normal velocity at its first push (m/s)
+  Softness soft{};                 // the push-out spring's coefficients for the substep
   // Accumulated impulses of the current substep (unit: N s), kept across substeps.
   double lambda_n = 0, lambda_t1 = 0, lambda_t2 = 0;
   double max_lambda_n = 0;         // largest normal impulse of the timestep (N s)
 };
 
 struct ContactSolverSettings {
-  double contact_hertz = 60;       // stiffness of the push-out spring, at most 1/(4h) (unit: Hz)
-  double damping_ratio = 10;       // its damping: heavily over-damped, no bounce from push-out
+  ContactSoftness softness;        // of every contact not given its own (60 Hz, ratio 10)
   double max_push_speed = 3;       // fastest push-out of an overlap (unit: m/s)
   double restitution_threshold = 0.5;  // slower impacts do not bounce (unit: m/s)
 };
@@ -64,15 +79,21 @@ class ContactSolver {
  public:
   explicit ContactSolver(const ContactSolverSettings& settings = {}) : settings_(settings) {}
 
-  // Builds the timestep's contacts from detected ones; impulses of matching contacts of the
-  // previous timestep (same pair, material points within 2 cm) warm-start them.
+  // Builds the timestep's contacts from detected ones, for substeps of length h; impulses of
+  // matching contacts of the previous timestep (`previous`: same pair, material points within
+  // 2 cm) warm-start them. `softness`, when given, has one entry per contact: that contact's
+  // spring; otherwise every contact has settings.softness.
   void Prepare(const std::vector<Contact>& contacts, const std::vector<SolverBody>& bodies,
-               const std::vector<double>& friction, const std::vector<double>& restitution);
+               const std::vector<double>& friction, const std::vector<double>& restitution,
+               const std::vector<ContactImpulse>& previous, double h,
+               const std::vector<ContactSoftness>* softness = nullptr);
 
   void WarmStart(std::vector<SolverBody>* bodies) const;
   // One sweep over all contacts; `use_bias` pushes out overlaps (Solve), else not (Relax).
   void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias);
   void Restitution(std::vector<SolverBody>* bodies);
+  // The impulses the next timestep warm-starts from (replaces *out).
+  void SaveImpulses(std::vector<ContactImpulse>* out) const;
 
   // Contact points that carried a normal impulse during the timestep.
   int ActiveCount() const;
@@ -80,8 +101,7 @@ class ContactSolver {
 
  private:
   ContactSolverSettings settings_;
-  std::vector<SolverContact> contacts_;
-  std::vector<SolverContact> previous_;
+  std::vector<SolverContact> contacts_;  // this timestep's (scratch: rebuilt by Prepare)
 };
 
 }  // namespace guidesim

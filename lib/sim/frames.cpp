@@ -2,66 +2,171 @@
 
 #include <cmath>
 
-namespace guidesim {
+#include "core/bytes.h"
 
-std::vector<BodyPose> PosesOf(const World& world, const State& s) {
-  std::vector<BodyPose> poses(s.bodies.size());
-  for (size_t i = 0; i < s.bodies.size(); ++i) {
-    poses[i].position = world.OriginPosition(i, s.bodies[i]);
-    poses[i].rotation = s.bodies[i].q;
-    poses[i].visible = s.bodies[i].active;
+namespace guidesim {
+namespace {
+
+// Contact points this far apart or less show as touching (speculative ones are farther).
+constexpr double kShownContactSeparation = 0.005;  // (unit: m)
+constexpr std::uint32_t kSamplerMagic = 0x534D5347;  // "GSMS"
+
+}  // namespace
+
+std::vector<BodyPose> PosesOf(const World& world, const std::vector<BodyState>& bodies) {
+  std::vector<BodyPose> poses(bodies.size());
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    poses[i].position = world.OriginPosition(i, bodies[i]);
+    poses[i].rotation = bodies[i].q;
+    poses[i].visible = bodies[i].active;
   }
   return poses;
 }
 
-namespace {
-
-std::vector<BodyPose> Interpolate(const World& world, const State& a, const State& b,
-                                   double s) {
-  std::vector<BodyPose> pa = PosesOf(world, a);
-  if (s <= 0) return pa;
-  std::vector<BodyPose> pb = PosesOf(world, b);
-  if (s >= 1) return pb;
-  for (size_t i = 0; i < pa.size(); ++i) {
-    pa[i].position = (1 - s) * pa[i].position + s * pb[i].position;
-    pa[i].rotation = pa[i].rotation.slerp(s, pb[i].rotation).normalized();
+FrameSampler::FrameSampler(World& world) : world_(world) {
+  const Model& m = world.model();
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    if (m.bodies[i].translation) guided_.push_back(i);
   }
-  return pa;
+  state_.trails.resize(guided_.size());
+  if (world.state().step == 0) GatherTrails();  // trails start at t = 0
 }
 
-}  // namespace
+FrameSampler::FrameSampler(World& world, SamplerState state) : FrameSampler(world) {
+  state_ = std::move(state);
+}
 
-bool RunFrames(World& world, int first, int last,
-               const std::function<bool(int, const std::vector<BodyPose>&)>& on_frame,
-               const std::function<bool(const World&)>& on_step,
-               const std::function<void(int, const std::vector<BodyPose>&)>& on_skipped_frame) {
-  const Model& model = world.model();
-  const double h = world.SubstepLength();
-  // Frames before `first` are visited only when someone wants them.
-  int next = on_skipped_frame ? 0 : first;
-  bool stop = false;
-  auto emit = [&](int i, const std::vector<BodyPose>& poses) {
-    if (i >= first) return on_frame(i, poses);
-    on_skipped_frame(i, poses);
-    return true;
-  };
-  // Frames at or before the current time are taken from the current state.
-  while (next <= last && model.FrameTime(next) <= world.state().time + 0.5e-9 * h) {
-    if (!emit(next, PosesOf(world, world.state()))) return false;
-    ++next;
+// The frame origins of the guided bodies, at a timestep boundary.
+void FrameSampler::GatherTrails() {
+  for (size_t k = 0; k < guided_.size(); ++k) {
+    if (world_.state().bodies[guided_[k]].active) {
+      state_.trails[k].push_back(world_.OriginPosition(guided_[k]));
+    }
   }
-  while (next <= last && !stop) {
-    world.Step([&](const State& before, const State& after) {
-      while (!stop && next <= last && model.FrameTime(next) <= after.time + 0.5e-9 * h) {
-        const double s = (model.FrameTime(next) - before.time) / (after.time - before.time);
-        if (!emit(next, Interpolate(world, before, after, s))) stop = true;
-        ++next;
+}
+
+void FrameSampler::MakeSnapshot(std::int64_t frame, const std::vector<BodyState>& a,
+                                const std::vector<BodyState>& b, double s, FrameSnapshot* out) {
+  PhaseTimer timer(profile_, Phase::kSnapshot);
+  const Model& model = world_.model();
+  out->frame = frame;
+  out->time = model.FrameTime(static_cast<int>(frame));
+  out->poses = PosesOf(world_, a);
+  if (s > 0) {
+    const std::vector<BodyPose> pb = PosesOf(world_, b);
+    if (s >= 1) {
+      out->poses = pb;
+    } else {
+      for (size_t i = 0; i < out->poses.size(); ++i) {
+        BodyPose& p = out->poses[i];
+        p.position = (1 - s) * p.position + s * pb[i].position;
+        p.rotation = p.rotation.slerp(s, pb[i].rotation).normalized();
+      }
+    }
+  }
+  const State& st = world_.state();
+  out->guides.resize(guided_.size());
+  for (size_t k = 0; k < guided_.size(); ++k) {
+    const size_t i = guided_[k];
+    GuideMark& g = out->guides[k];
+    g.body = static_cast<int>(i);
+    g.active = st.bodies[i].active;
+    g.target = st.guidance[i].target;
+    g.force = st.guidance[i].force / model.bodies[i].translation->max_force;
+    g.trail.swap(state_.trails[k]);
+    state_.trails[k].clear();
+  }
+  out->contacts.clear();
+  for (const Contact& c : world_.contacts()) {
+    if (c.separation > kShownContactSeparation) continue;
+    out->contacts.push_back({0.5 * (c.point_a + c.point_b), c.normal});
+  }
+  out->meshes.clear();  // rigid bodies only, so far
+}
+
+bool FrameSampler::Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,
+                       const std::function<bool()>& on_step) {
+  const Model& model = world_.model();
+  const double h = world_.SubstepLength();
+  const double eps = 0.5e-9 * h;
+  FrameSnapshot snapshot;
+  // Frames at or before the current time are taken from the current state.
+  while (state_.next_frame <= last &&
+         model.FrameTime(static_cast<int>(state_.next_frame)) <= world_.state().time + eps) {
+    MakeSnapshot(state_.next_frame, world_.state().bodies, world_.state().bodies, 0, &snapshot);
+    ++state_.next_frame;
+    if (!on_frame(snapshot)) return false;
+  }
+  bool stop = false;
+  while (state_.next_frame <= last && !stop) {
+    world_.Step([&](const std::vector<BodyState>& before, double time_before, const State& after) {
+      while (!stop && state_.next_frame <= last &&
+             model.FrameTime(static_cast<int>(state_.next_frame)) <= after.time + eps) {
+        const double s = (model.FrameTime(static_cast<int>(state_.next_frame)) - time_before) /
+                         (after.time - time_before);
+        MakeSnapshot(state_.next_frame, before, after.bodies, s, &snapshot);
+        ++state_.next_frame;
+        if (!on_frame(snapshot)) stop = true;
       }
     });
-    if (world.failed()) return false;  // World::failure() says why; no frame saw the blow-up
-    if (!stop && on_step && !on_step(world)) stop = true;
+    if (world_.failed()) return false;  // World::failure() says why; no frame saw the blow-up
+    GatherTrails();
+    if (!stop && on_step && !on_step()) stop = true;
   }
   return !stop;
+}
+
+bool RunFrames(World& world, std::int64_t first, std::int64_t last,
+               const std::function<bool(const FrameSnapshot&)>& on_frame,
+               const std::function<void(const FrameSnapshot&)>& on_skipped_frame) {
+  FrameSampler sampler(world);
+  return sampler.Run(last, [&](const FrameSnapshot& f) {
+    if (f.frame >= first) return on_frame(f);
+    if (on_skipped_frame) on_skipped_frame(f);
+    return true;
+  });
+}
+
+void EncodeSamplerState(const SamplerState& s, std::string* out) {
+  ByteWriter w(out);
+  w.U32(kSamplerMagic);
+  w.I64(s.next_frame);
+  w.U64(s.trails.size());
+  for (const std::vector<Vec3>& t : s.trails) {
+    w.U64(t.size());
+    for (const Vec3& p : t) {
+      w.F64(p.x());
+      w.F64(p.y());
+      w.F64(p.z());
+    }
+  }
+}
+
+Status DecodeSamplerState(std::string_view bytes, const Model& model, SamplerState* out) {
+  ByteReader r(bytes);
+  SamplerState s;
+  if (r.U32() != kSamplerMagic) return Status::Error("not a guidesim frame sampler state");
+  s.next_frame = r.I64();
+  size_t guided = 0;
+  for (const Body& b : model.bodies) guided += b.translation ? 1 : 0;
+  const size_t k = r.Count(8);
+  if (!r.ok() || k != guided) {
+    return Status::Error("frame sampler state has " + std::to_string(k) +
+                         " guided bodies, the scene " + std::to_string(guided));
+  }
+  s.trails.resize(k);
+  for (std::vector<Vec3>& t : s.trails) {
+    t.resize(r.Count(24));
+    for (Vec3& p : t) {
+      const double x = r.F64(), y = r.F64(), z = r.F64();
+      p = Vec3(x, y, z);
+    }
+  }
+  if (!r.ok() || !r.AtEnd() || s.next_frame < 0 || s.next_frame > model.FrameCount()) {
+    return Status::Error("frame sampler state is damaged");
+  }
+  *out = std::move(s);
+  return OkStatus();
 }
 
 }  // namespace guidesim

@@ -1,6 +1,7 @@
 #include "sim/joint_solver.h"
 
 #include "sim/soft.h"
+#include "sim/solver_body.h"
 
 #include <algorithm>
 #include <cmath>
@@ -36,24 +37,6 @@ constexpr double kJointDampingRatio = 2;   // its damping ratio (Box2D's default
 // (docs/physics.md, Joints).
 
 
-// Angular impulse L: -L on a, +L on b.
-void ApplyAngular(SolverBody& a, SolverBody& b, const Vec3& L) {
-  if (a.inv_mass > 0) a.w -= a.inv_inertia * L;
-  if (b.inv_mass > 0) b.w += b.inv_inertia * L;
-}
-
-// Linear impulse P at the world point p: -P on a, +P on b.
-void ApplyLinear(SolverBody& a, SolverBody& b, const Vec3& p, const Vec3& P) {
-  if (a.inv_mass > 0) {
-    a.v -= a.inv_mass * P;
-    a.w -= a.inv_inertia * (p - a.x).cross(P);
-  }
-  if (b.inv_mass > 0) {
-    b.v += b.inv_mass * P;
-    b.w += b.inv_inertia * (p - b.x).cross(P);
-  }
-}
-
 const Mat3& InvInertia(const SolverBody& b) {
   static const Mat3 zero = Mat3::Zero();
   return b.inv_mass > 0 ? b.inv_inertia : zero;
@@ -72,10 +55,6 @@ struct JointSolver::Joint {
   double lower = 0, upper = 0;           // hinge limits (rad)
   bool has_cone = false;
   double cone = 0;                       // ball swing limit (rad)
-  // Accumulated impulses (world axes; on the child, the parent gets the opposite).
-  Vec3 linear{0, 0, 0};                  // point constraint (N s)
-  Vec3 angular{0, 0, 0};                 // hinge alignment or fixed orientation (N m s)
-  double lower_impulse = 0, upper_impulse = 0, cone_impulse = 0;  // >= 0 (N m s)
 };
 
 namespace {
@@ -127,7 +106,7 @@ void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, doub
   const double next = std::max(*lambda + d, 0.0);
   const double applied = next - *lambda;
   *lambda = next;
-  if (applied != 0) ApplyAngular(A, B, applied * u);
+  if (applied != 0) ApplyAngularImpulse(A, B, applied * u);
 }
 
 
@@ -136,8 +115,8 @@ void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, doub
 // its axis, N = 3: the fixed joint's rotation off its initial relative orientation).
 // K = J M^-1 J^T, d = -mass_scale K^-1 (Cdot + bias_rate C) - impulse_scale lambda.
 template <int N, typename J>
-void SolveBlock(J& j, SolverBody& A, SolverBody& B, bool use_bias, double bias_rate,
-                double mass_scale, double impulse_scale) {
+void SolveBlock(const J& j, JointImpulse& imp, SolverBody& A, SolverBody& B, bool use_bias,
+                double bias_rate, double mass_scale, double impulse_scale) {
   constexpr int R = 3 + N;
   const Mat3 Ia = InvInertia(A), Ib = InvInertia(B);
   const Vec3 pa = A.x + A.q * j.anchor_a, pb = B.x + B.q * j.anchor_b;
@@ -178,24 +157,24 @@ void SolveBlock(J& j, SolverBody& A, SolverBody& B, bool use_bias, double bias_r
   Eigen::Matrix<double, R, 1> cdot, C, lambda;
   cdot.template head<3>() = (B.v + B.w.cross(rb)) - (A.v + A.w.cross(ra));
   C.template head<3>() = pb - pa;
-  lambda.template head<3>() = j.linear;
+  lambda.template head<3>() = imp.linear;
   if constexpr (N > 0) {
     cdot.template tail<N>() = U.transpose() * (B.w - A.w);
     C.template tail<N>() = Cang;
-    lambda.template tail<N>() = U.transpose() * j.angular;
+    lambda.template tail<N>() = U.transpose() * imp.angular;
   }
   const Eigen::Matrix<double, R, 1> d =
       -mass_scale * ldlt.solve(cdot + bias_rate * C) - impulse_scale * lambda;
-  j.linear += d.template head<3>();
-  ApplyLinear(A, B, p, d.template head<3>());
+  imp.linear += d.template head<3>();
+  ApplyImpulse(A, ra, B, rb, d.template head<3>());
   if constexpr (N > 0) {
-    const Vec3 before = j.angular;
-    j.angular = U * (lambda.template tail<N>() + d.template tail<N>());
+    const Vec3 before = imp.angular;
+    imp.angular = U * (lambda.template tail<N>() + d.template tail<N>());
     // What the bodies have received so far: for a hinge, the warm start (at the pose of the
     // biased sweep) applied only the part perpendicular to the axis.
     const Vec3 received =
         (N == 2 && use_bias) ? Vec3(before - axis * axis.dot(before)) : before;
-    ApplyAngular(A, B, j.angular - received);
+    ApplyAngularImpulse(A, B, imp.angular - received);
   }
 }
 
@@ -248,40 +227,47 @@ JointSolver::JointSolver(JointSolver&&) noexcept = default;
 JointSolver& JointSolver::operator=(JointSolver&&) noexcept = default;
 
 bool JointSolver::empty() const { return joints_.empty(); }
+size_t JointSolver::size() const { return joints_.size(); }
 
-void JointSolver::WarmStart(std::vector<SolverBody>* bodies) const {
-  for (const Joint& j : joints_) {
+void JointSolver::WarmStart(std::vector<SolverBody>* bodies,
+                            const std::vector<JointImpulse>& impulses) const {
+  for (size_t k = 0; k < joints_.size(); ++k) {
+    const Joint& j = joints_[k];
+    const JointImpulse& imp = impulses[k];
     SolverBody& A = (*bodies)[j.a];
     SolverBody& B = (*bodies)[j.b];
     if (A.inv_mass == 0 && B.inv_mass == 0) continue;
-    Vec3 L = j.angular;
+    Vec3 L = imp.angular;
     if (j.type == JointType::kHinge) {
       const Vec3 axis = A.q * j.axis_a;
       L -= axis * axis.dot(L);  // the alignment impulse is perpendicular to the axis
-      L += (j.lower_impulse - j.upper_impulse) * axis;
+      L += (imp.lower_impulse - imp.upper_impulse) * axis;
     }
-    if (j.type == JointType::kBall && j.cone_impulse != 0) {
+    if (j.type == JointType::kBall && imp.cone_impulse != 0) {
       double angle;
       Vec3 u;
-      if (SwingOf(j, A, B, &angle, &u)) L += j.cone_impulse * u;
+      if (SwingOf(j, A, B, &angle, &u)) L += imp.cone_impulse * u;
     }
-    if (L.squaredNorm() != 0) ApplyAngular(A, B, L);
-    if (j.linear.squaredNorm() != 0) {
+    if (L.squaredNorm() != 0) ApplyAngularImpulse(A, B, L);
+    if (imp.linear.squaredNorm() != 0) {
       const Vec3 p = 0.5 * ((A.x + A.q * j.anchor_a) + (B.x + B.q * j.anchor_b));
-      ApplyLinear(A, B, p, j.linear);
+      ApplyImpulse(A, p - A.x, B, p - B.x, imp.linear);
     }
   }
 }
 
-void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
+void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias,
+                        std::vector<JointImpulse>* impulses) const {
   const Softness soft = MakeSoft(std::min(kJointHertz, kJointHertzCap / h), kJointDampingRatio, h);
-  for (Joint& j : joints_) {
+  for (size_t k = 0; k < joints_.size(); ++k) {
+    const Joint& j = joints_[k];
+    JointImpulse& imp = (*impulses)[k];
     SolverBody& A = (*bodies)[j.a];
     SolverBody& B = (*bodies)[j.b];
     if (A.inv_mass == 0 && B.inv_mass == 0) {
-      j.linear.setZero();
-      j.angular.setZero();
-      j.lower_impulse = j.upper_impulse = j.cone_impulse = 0;
+      imp.linear.setZero();
+      imp.angular.setZero();
+      imp.lower_impulse = imp.upper_impulse = imp.cone_impulse = 0;
       continue;
     }
     const double bias_rate = use_bias ? soft.bias_rate : 0.0;
@@ -292,27 +278,27 @@ void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias
     if (j.type == JointType::kHinge && j.has_limits) {
       const Vec3 axis = A.q * j.axis_a;
       const double angle = AngleOf(j, A, B);
-      SolveUnilateral(A, B, axis, angle - j.lower, h, use_bias, soft, &j.lower_impulse);
-      SolveUnilateral(A, B, -axis, j.upper - angle, h, use_bias, soft, &j.upper_impulse);
+      SolveUnilateral(A, B, axis, angle - j.lower, h, use_bias, soft, &imp.lower_impulse);
+      SolveUnilateral(A, B, -axis, j.upper - angle, h, use_bias, soft, &imp.upper_impulse);
     }
     if (j.type == JointType::kBall && j.has_cone) {
       double angle;
       Vec3 u;
       if (SwingOf(j, A, B, &angle, &u)) {
-        SolveUnilateral(A, B, u, j.cone - angle, h, use_bias, soft, &j.cone_impulse);
+        SolveUnilateral(A, B, u, j.cone - angle, h, use_bias, soft, &imp.cone_impulse);
       } else {
-        j.cone_impulse = 0;
+        imp.cone_impulse = 0;
       }
     }
 
     // The joint's bilateral rows in one block: the point (3 rows), plus the hinge's two
     // rotations off its axis or the fixed joint's three rotations.
     switch (j.type) {
-      case JointType::kBall: SolveBlock<0>(j, A, B, use_bias, bias_rate, mass_scale,
+      case JointType::kBall: SolveBlock<0>(j, imp, A, B, use_bias, bias_rate, mass_scale,
                                            impulse_scale); break;
-      case JointType::kHinge: SolveBlock<2>(j, A, B, use_bias, bias_rate, mass_scale,
+      case JointType::kHinge: SolveBlock<2>(j, imp, A, B, use_bias, bias_rate, mass_scale,
                                             impulse_scale); break;
-      case JointType::kFixed: SolveBlock<3>(j, A, B, use_bias, bias_rate, mass_scale,
+      case JointType::kFixed: SolveBlock<3>(j, imp, A, B, use_bias, bias_rate, mass_scale,
                                             impulse_scale); break;
     }
   }

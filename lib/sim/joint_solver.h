@@ -7,10 +7,22 @@
 
 #include "math/types.h"
 #include "scene/model.h"
-#include "sim/contact_solver.h"
+#include "sim/solver_body.h"
 
 namespace guidesim {
 
+// The accumulated impulses of one joint (world axes; on the child, the parent gets the
+// opposite). They warm-start the next substep and timestep: state (State::joint_impulses),
+// not part of the compiled joint.
+struct JointImpulse {
+  Vec3 linear{0, 0, 0};          // point constraint (N s)
+  Vec3 angular{0, 0, 0};         // hinge alignment or fixed orientation (N m s)
+  double lower_impulse = 0, upper_impulse = 0, cone_impulse = 0;  // limits, >= 0 (N m s)
+};
+
+// The joints compiled from the Model: bodies, anchors, axes, reference orientations and
+// limits. It holds nothing that changes: the impulses are passed in (JointImpulse, one per
+// Model::joints entry).
 class JointSolver {
  public:
   // The joints of `model`, set up from the bodies' poses at t = 0 (`bodies`, one per
@@ -22,11 +34,13 @@ class JointSolver {
   JointSolver& operator=(JointSolver&&) noexcept;
 
   bool empty() const;
+  size_t size() const;
   // Re-applies the accumulated impulses of the previous substep.
-  void WarmStart(std::vector<SolverBody>* bodies) const;
-  // One sweep over the joints; `use_bias` corrects the position error (Solve), else only
-  // velocities (Relax).
-  void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias);
+  void WarmStart(std::vector<SolverBody>* bodies, const std::vector<JointImpulse>& impulses) const;
+  // One sweep over the joints, accumulating into *impulses; `use_bias` corrects the position
+  // error (Solve), else only velocities (Relax).
+  void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias,
+             std::vector<JointImpulse>* impulses) const;
 
   // World distance between the two anchor points of joint j (unit: m).
   double AnchorSeparation(const std::vector<SolverBody>& bodies, size_t j) const;
@@ -35,8 +49,8 @@ class JointSolver {
   double HingeAngle(const std::vector<SolverBody>& bodies, size_t j) const;
 
  private:
-  // Per joint: bodies, anchors and axes in the body frames, reference orientation, effective
-  // masses and accumulated impulses (see joint_solver.cpp).
+  // Per joint: bodies, anchors and axes in the body frames, reference orientation and
+  // limits (see joint_solver.cpp).
   struct Joint;
   std::vector<Joint> joints_;
 };

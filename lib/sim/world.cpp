@@ -21,63 +21,13 @@ constexpr size_t kPairsPerShape = 64;
 // A contact point closer than this touches (unit: m); farther ones are speculative.
 constexpr double kTouching = 1e-3;
 
-// Radius of a sphere about `centre` that holds the shape (unit: m).
-double BoundingRadius(const Shape& shape, const Vec3& centre) {
-  switch (shape.kind) {
-    case ShapeKind::kSphere: return centre.norm() + shape.radius;
-    case ShapeKind::kBox: return centre.norm() + 0.5 * shape.size.norm();
-    case ShapeKind::kCapsule: return centre.norm() + shape.radius + 0.5 * shape.length;
-    case ShapeKind::kCylinder:
-      return centre.norm() + std::hypot(shape.radius, 0.5 * shape.length);
-    case ShapeKind::kMesh: {
-      double r = 0;
-      if (shape.mesh.triangles) {
-        for (const Vec3& v : shape.mesh.triangles->vertices) r = std::max(r, (v - centre).norm());
-      }
-      return r;
-    }
-    case ShapeKind::kCompound: {
-      double r = 0;
-      for (const ShapeChild& c : shape.children) {
-        r = std::max(r, BoundingRadius(c.shape, c.rotation.conjugate() * (centre - c.position)));
-      }
-      return r;
-    }
-    case ShapeKind::kPlane: return 0;
-  }
-  return 0;
-}
-
-RigidInfo MakeRigidInfo(const Body& body) {
-  RigidInfo info;
-  info.is_static = body.is_static;
-  info.spawn_time = body.spawn_time;
-  if (body.is_static) return info;
-  const MassProperties p = BodyMassProperties(body);
-  info.mass = p.mass;
-  info.inv_mass = p.mass > 0 ? 1.0 / p.mass : 0.0;
-  info.com_local = p.com;
-  info.inertia_body = p.inertia;
-  info.bounding_radius = BoundingRadius(body.shape, p.com);
-  // Principal axes: J = P diag(moments) P^T with P a proper rotation.
-  Eigen::SelfAdjointEigenSolver<Mat3> eig(p.inertia);
-  Mat3 P = eig.eigenvectors();
-  if (P.determinant() < 0) P.col(2) = -P.col(2);
-  info.principal_moments = eig.eigenvalues();
-  info.body_from_principal = Quat(P).normalized();
-  const Vec3& m = info.principal_moments;
-  info.isotropic = (m.maxCoeff() - m.minCoeff()) <= 1e-12 * m.maxCoeff();
-  return info;
-}
-
 }  // namespace
 
-World::World(const Model& model) : model_(model), collision_(model) {
-  h_ = model.timestep / model.substeps;
-  info_.reserve(model.bodies.size());
+World::World(const Model& model) : compiled_(model) {
   state_.bodies.reserve(model.bodies.size());
-  for (const Body& body : model.bodies) {
-    const RigidInfo info = MakeRigidInfo(body);
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& body = model.bodies[i];
+    const RigidInfo& info = compiled_.info[i];
     BodyState s;
     s.q = body.rotation.normalized();
     s.x = body.position + s.q * info.com_local;
@@ -87,40 +37,30 @@ World::World(const Model& model) : model_(model), collision_(model) {
       s.w = body.angular_velocity;
     }
     s.active = body.spawn_time <= 0;
-    info_.push_back(info);
     state_.bodies.push_back(s);
-    friction_.push_back(body.friction);
-    restitution_.push_back(body.restitution);
   }
-  const size_t n = model.bodies.size();
+  state_.guidance.resize(model.bodies.size());
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    state_.guidance[i].has_translation = compiled_.paths[i].has_value();
+    state_.guidance[i].has_rotation = compiled_.rotation_paths[i].has_value();
+  }
+  state_.joint_impulses.resize(model.joints.size());
+  Init();
+  Guide();  // the actuator forces of the first timestep
+}
+
+World::World(const Model& model, State state) : compiled_(model), state_(std::move(state)) {
+  Init();
+}
+
+void World::Init() {
+  const size_t n = compiled_.model.bodies.size();
   poses_.resize(n);
   touching_.assign(n, 0);
   query_.margins.resize(n);
   query_.pairs_per_shape = kPairsPerShape;
   query_.active.resize(n);
   solver_bodies_.resize(n);
-  paths_.resize(n);
-  rotation_paths_.resize(n);
-  state_.guidance.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const Body& body = model.bodies[i];
-    GuidanceState& g = state_.guidance[i];
-    if (body.translation) {
-      paths_[i].emplace(body.translation->keys, body.translation->tension, body.translation->loop);
-      g.has_translation = true;
-    }
-    if (body.rotation_actuator) {
-      rotation_paths_[i].emplace(body.rotation_actuator->keys, body.rotation_actuator->loop);
-      g.has_rotation = true;
-    }
-  }
-  // Joints: set up at the initial poses; joined bodies never collide with each other.
-  LoadSolverBodies();
-  joints_.emplace(model, solver_bodies_);
-  for (const Joint& j : model.joints) {
-    collision_.IgnorePair(std::min(j.bodies[0], j.bodies[1]), std::max(j.bodies[0], j.bodies[1]));
-  }
-  Guide();  // the actuator forces of the first timestep
 }
 
 namespace {
@@ -136,13 +76,15 @@ std::vector<SolverBody> Poses(const State& state) {
 }  // namespace
 
 double World::JointAnchorSeparation(size_t j) const {
-  return joints_->AnchorSeparation(Poses(state_), j);
+  return compiled_.joints.AnchorSeparation(Poses(state_), j);
 }
 
-double World::JointHingeAngle(size_t j) const { return joints_->HingeAngle(Poses(state_), j); }
+double World::JointHingeAngle(size_t j) const {
+  return compiled_.joints.HingeAngle(Poses(state_), j);
+}
 
 Vec3 World::OriginPosition(size_t i, const BodyState& s) const {
-  return s.x - s.q * info_[i].com_local;
+  return s.x - s.q * compiled_.info[i].com_local;
 }
 
 Vec3 World::OriginPosition(size_t i) const { return OriginPosition(i, state_.bodies[i]); }
@@ -150,37 +92,46 @@ Vec3 World::OriginPosition(size_t i) const { return OriginPosition(i, state_.bod
 Vec3 World::AngularMomentum(size_t i) const {
   const BodyState& s = state_.bodies[i];
   const Mat3 R = s.q.toRotationMatrix();
-  return R * info_[i].inertia_body * R.transpose() * s.w;
+  return R * compiled_.info[i].inertia_body * R.transpose() * s.w;
 }
 
 double World::KineticEnergy(size_t i) const {
   const BodyState& s = state_.bodies[i];
-  return 0.5 * info_[i].mass * s.v.squaredNorm() + 0.5 * s.w.dot(AngularMomentum(i));
+  return 0.5 * compiled_.info[i].mass * s.v.squaredNorm() + 0.5 * s.w.dot(AngularMomentum(i));
 }
 
 // The paper's animation step (Figure 2). The guidance (sense, target, actuate: Guide) has
-// set this timestep's actuator forces and torques at the end of the previous one. Contacts
-// are found once per timestep; the physics then runs `substeps` substeps of h = dt / substeps,
-// each checked by the guard (CheckHealth); then the guidance of the next timestep.
+// set this timestep's actuator forces and torques at the end of the previous one. Then:
+//   detect     the contacts, once per timestep, speculative (DetectContacts);
+//   simulate   `substeps` substeps of h = dt / substeps (Substep: apply the forces, solve
+//              the contacts and joints, integrate, relax, restitution), each checked by the
+//              guard (CheckHealth);
+//   guide      sense (eqs 8, 9), target (section 3) and actuate (eqs 3, 6, 7) for the next
+//              timestep (Guide).
 void World::Step(const SubstepObserver& observer) {
-  if (!failure_.empty()) return;  // a world that blew up stays where it stopped
+  if (failed()) return;  // a world that blew up stays where it stopped
   if (state_.step == 0 && !CheckHealth()) return;  // a state built by hand, not by the loader
   DetectContacts();
-  if (!failure_.empty()) return;
-  // The actuator forces and torques of this timestep were set by Guide() at its start.
-  for (int k = 0; k < model_.substeps; ++k) {
+  if (failed()) return;
+  for (int k = 0; k < compiled_.model.substeps; ++k) {
     if (observer) {
-      const State before = state_;
+      before_ = state_.bodies;
+      const double time_before = state_.time;
       Substep();
       if (!CheckHealth()) return;  // the observer never sees a broken state
-      observer(before, state_);
+      observer(before_, time_before, state_);
     } else {
       Substep();
       if (!CheckHealth()) return;
     }
   }
+  solver_.SaveImpulses(&state_.contact_impulses);  // they warm-start the next timestep
   ++state_.step;
-  Guide();  // sense, target and actuate for the next timestep
+  {
+    PhaseTimer timer(profile_, Phase::kGuide);
+    Guide();  // sense, target and actuate for the next timestep
+  }
+  if (profile_) ++profile_->steps;
 }
 
 // The guard at the step boundary (MuJoCo's mj_checkPos habit): a non-finite pose or velocity,
@@ -190,21 +141,21 @@ void World::Step(const SubstepObserver& observer) {
 bool World::CheckHealth() {
   for (size_t i = 0; i < state_.bodies.size(); ++i) {
     const BodyState& b = state_.bodies[i];
-    if (info_[i].is_static || !b.active) continue;
+    if (compiled_.info[i].is_static || !b.active) continue;
     const bool finite = b.x.allFinite() && b.q.coeffs().allFinite() && b.v.allFinite() &&
                         b.w.allFinite();
     const double speed = finite ? b.v.norm() : 0.0, spin = finite ? b.w.norm() : 0.0;
     if (finite && speed <= kMaxSpeed && spin <= kMaxAngularSpeed) continue;
     char when[64];
     std::snprintf(when, sizeof when, " at t = %.6g s", state_.time);
-    const std::string who = "body '" + model_.bodies[i].name + "'";
+    const std::string who = "body '" + compiled_.model.bodies[i].name + "'";
     if (!finite) {
-      failure_ = who + " became non-finite" + when;
+      state_.failure = who + " became non-finite" + when;
     } else {
       char what[160];
       std::snprintf(what, sizeof what, " (%.7g m/s, %.7g rad/s): past the limit of %.0f m/s or "
                     "%.0f rad/s, the simulation blew up", speed, spin, kMaxSpeed, kMaxAngularSpeed);
-      failure_ = who + " moved too fast" + when + what;
+      state_.failure = who + " moved too fast" + when + what;
     }
     return false;
   }
@@ -240,13 +191,13 @@ void World::Guide() {
 // a hit, it would never regain its path.
 Vec3 World::GuidedPosition(size_t i) const {
   const GuidanceState& g = state_.guidance[i];
-  const Quat& reference = g.has_rotation ? g.target_q : model_.bodies[i].rotation;
-  return state_.bodies[i].x - reference * info_[i].com_local;
+  const Quat& reference = g.has_rotation ? g.target_q : compiled_.model.bodies[i].rotation;
+  return state_.bodies[i].x - reference * compiled_.info[i].com_local;
 }
 
 Mat3 World::WorldInertia(size_t i) const {
   const Mat3 R = state_.bodies[i].q.toRotationMatrix();
-  return R * info_[i].inertia_body * R.transpose();
+  return R * compiled_.info[i].inertia_body * R.transpose();
 }
 
 // Sensor (section 4.2): the gap between the pose the body predicted for itself and the pose
@@ -272,11 +223,11 @@ Mat3 World::WorldInertia(size_t i) const {
 void World::Sense(size_t i) {
   GuidanceState& g = state_.guidance[i];
   if (!g.predicted) return;
-  const double dt = model_.timestep;
-  const int n = model_.substeps;
+  const double dt = compiled_.model.timestep;
+  const int n = compiled_.model.substeps;
   const double beta = dt / (kSensorTime + dt);
   if (g.has_translation && !g.translation_settled) {
-    const Vec3 raw = EstimateExternalForce(info_[i].mass, state_.bodies[i].x, g.predicted_x, dt, n);
+    const Vec3 raw = EstimateExternalForce(compiled_.info[i].mass, state_.bodies[i].x, g.predicted_x, dt, n);
     g.external_force += beta * (raw - g.external_force);
   }
   if (g.has_rotation && !g.rotation_settled) {
@@ -291,10 +242,10 @@ void World::Sense(size_t i) {
 // the translation target is measured from the guided point, which depends on it.
 void World::Target(size_t i) {
   GuidanceState& g = state_.guidance[i];
-  const Body& body = model_.bodies[i];
+  const Body& body = compiled_.model.bodies[i];
   if (g.has_rotation) {
     const RotationActuator& ra = *body.rotation_actuator;
-    const QuatSpline& path = *rotation_paths_[i];
+    const QuatSpline& path = *compiled_.rotation_paths[i];
     const Quat frame = ra.relative_to_index >= 0
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();
@@ -307,7 +258,7 @@ void World::Target(size_t i) {
   }
   if (g.has_translation) {
     const TranslationActuator& ta = *body.translation;
-    const CardinalSpline& path = *paths_[i];
+    const CardinalSpline& path = *compiled_.paths[i];
     const Vec3 x = GuidedPosition(i);
     g.target_u = AdvanceTranslationTarget(path, g.target_u, x, ta.basic_distance).u;
     g.target = path.Eval(g.target_u);
@@ -322,17 +273,17 @@ void World::Target(size_t i) {
 // actuator's power (|F| <= max_force, |M| <= max_torque); then the pose they alone would give.
 void World::Actuate(size_t i) {
   GuidanceState& g = state_.guidance[i];
-  const Body& body = model_.bodies[i];
-  const double dt = model_.timestep;
-  const int n = model_.substeps;
+  const Body& body = compiled_.model.bodies[i];
+  const double dt = compiled_.model.timestep;
+  const int n = compiled_.model.substeps;
   if (g.has_translation) {
     const TranslationActuator& ta = *body.translation;
     const BodyState& b = state_.bodies[i];
     // The force acts at the centre of mass, and moves the guided point with it (eq 3).
-    Vec3 f = TranslationLaw(info_[i].mass, GuidedPosition(i), b.v, g.target, ta.alpha, dt, n);
+    Vec3 f = TranslationLaw(compiled_.info[i].mass, GuidedPosition(i), b.v, g.target, ta.alpha, dt, n);
     if (ta.compensate) f -= g.external_force;
     g.force = ClampNorm(f, ta.max_force, &g.force_saturated);
-    g.predicted_x = PredictPosition(info_[i].mass, b.x, b.v, g.force, dt, n);
+    g.predicted_x = PredictPosition(compiled_.info[i].mass, b.x, b.v, g.force, dt, n);
   }
   if (g.has_rotation) {
     const RotationActuator& ra = *body.rotation_actuator;
@@ -352,26 +303,34 @@ void World::Actuate(size_t i) {
 // non-penetration constraints that hold as soon as they would cross. This is what keeps a
 // fast body from tunnelling through a thin one, with no continuous detection.
 void World::DetectContacts() {
-  const double dt = model_.timestep;
-  const double drift = model_.gravity.norm() * dt * dt + 0.01;
+  PhaseTimer timer(profile_, Phase::kDetect);
+  const double dt = compiled_.model.timestep;
+  const double drift = compiled_.model.gravity.norm() * dt * dt + 0.01;
   for (size_t i = 0; i < state_.bodies.size(); ++i) {
     const BodyState& b = state_.bodies[i];
     poses_[i].position = OriginPosition(i, b);
     poses_[i].rotation = b.q;
     query_.active[i] = b.active ? 1 : 0;
-    query_.margins[i] = info_[i].is_static
+    query_.margins[i] = compiled_.info[i].is_static
                             ? 0.0
-                            : (b.v.norm() + b.w.norm() * info_[i].bounding_radius) * dt + drift;
+                            : (b.v.norm() + b.w.norm() * compiled_.info[i].bounding_radius) * dt + drift;
   }
   contacts_.clear();
-  if (std::string why = collision_.FindContacts(poses_, query_, &contacts_); !why.empty()) {
+  if (const Status s = compiled_.collision.FindContacts(poses_, query_, &contacts_); !s.ok()) {
     char when[64];
     std::snprintf(when, sizeof when, " at t = %.6g s: ", state_.time);
-    failure_ = std::string("collision detection stopped") + when + why;
+    state_.failure = std::string("collision detection stopped") + when + s.message();
     return;
   }
   LoadSolverBodies();
-  solver_.Prepare(contacts_, solver_bodies_, friction_, restitution_);
+  const std::vector<ContactSoftness>* softness = nullptr;
+  if (softness_fn_) {
+    softness_.clear();
+    for (const Contact& c : contacts_) softness_.push_back(softness_fn_(c));
+    softness = &softness_;
+  }
+  solver_.Prepare(contacts_, solver_bodies_, compiled_.friction, compiled_.restitution,
+                  state_.contact_impulses, compiled_.h, softness);
 }
 
 // Bodies whose spawn_time has come appear, at the first substep boundary at or after it,
@@ -380,7 +339,7 @@ void World::DetectContacts() {
 void World::SpawnBodies() {
   for (size_t i = 0; i < state_.bodies.size(); ++i) {
     BodyState& b = state_.bodies[i];
-    if (!b.active && info_[i].spawn_time <= state_.time + 1e-9 * h_) b.active = true;
+    if (!b.active && compiled_.info[i].spawn_time <= state_.time + 1e-9 * compiled_.h) b.active = true;
   }
 }
 
@@ -392,7 +351,7 @@ void World::LoadSolverBodies() {
     b.q = s.q;
     b.v = s.v;
     b.w = s.w;
-    const RigidInfo& info = info_[i];
+    const RigidInfo& info = compiled_.info[i];
     if (info.is_static || !s.active || info.inv_mass == 0) {
       b.inv_mass = 0;
       b.inv_inertia.setZero();
@@ -406,13 +365,13 @@ void World::LoadSolverBodies() {
 // I^-1 in world axes: R_wp diag(1/J) R_wp^T, with R_wp = worldFromPrincipal.
 void World::UpdateInverseInertia(size_t i) {
   SolverBody& b = solver_bodies_[i];
-  const Mat3 R = (b.q * info_[i].body_from_principal).toRotationMatrix();
-  b.inv_inertia = R * info_[i].principal_moments.cwiseInverse().asDiagonal() * R.transpose();
+  const Mat3 R = (b.q * compiled_.info[i].body_from_principal).toRotationMatrix();
+  b.inv_inertia = R * compiled_.info[i].principal_moments.cwiseInverse().asDiagonal() * R.transpose();
 }
 
 void World::StoreSolverBodies() {
   for (size_t i = 0; i < state_.bodies.size(); ++i) {
-    if (info_[i].is_static || !state_.bodies[i].active) continue;
+    if (compiled_.info[i].is_static || !state_.bodies[i].active) continue;
     BodyState& s = state_.bodies[i];
     const SolverBody& b = solver_bodies_[i];
     s.x = b.x;
@@ -423,50 +382,36 @@ void World::StoreSolverBodies() {
 }
 
 // One physics substep (the soft step, see contact_solver.h):
-//   kick:      v += h (g + F/m), w += h J^-1 M for every dynamic body;
+//   forces:    v += h (g + F/m), w += h J^-1 M for every dynamic body (ApplyForces);
 //   solve:     warm start, then one sweep of the joints and the contacts with the bias that
 //              corrects their position errors (the "displacement constraints");
-//   drift:     integrate the positions and orientations with the solved velocities (exact
-//              free rotation, gyroscopic term included);
+//   integrate: the positions and orientations with the solved velocities (exact free
+//              rotation, gyroscopic term included);
 //   relax:     one sweep of joints and contacts without the bias, then restitution for the
 //              impacts of this substep.
-// A body without contacts moves exactly as the free integrator says.
+// A body without contacts or joints moves exactly as the free integrator says.
 void World::Substep() {
   LoadSolverBodies();
-  // Kick: gravity, and the actuator force and torque held over the timestep.
-  for (size_t i = 0; i < solver_bodies_.size(); ++i) {
-    SolverBody& b = solver_bodies_[i];
-    if (b.inv_mass == 0) continue;
-    b.v += h_ * model_.gravity;
-    if (const double d = model_.bodies[i].damping; d > 0) {
-      // Implicit in h, so any damping stays stable: v /= 1 + h d.
-      b.v /= 1 + h_ * d;
-      b.w /= 1 + h_ * d;
+  const bool constrained = !solver_.contacts().empty() || !compiled_.joints.empty();
+  {
+    PhaseTimer timer(profile_, Phase::kIntegrate);
+    ApplyForces();
+  }
+  if (constrained) {
+    PhaseTimer timer(profile_, Phase::kSolve);
+    if (!compiled_.joints.empty()) {
+      compiled_.joints.WarmStart(&solver_bodies_, state_.joint_impulses);
     }
-    const GuidanceState& g = state_.guidance[i];
-    if (g.has_translation) b.v += h_ * b.inv_mass * g.force;
-    if (g.has_rotation) b.w += h_ * (b.inv_inertia * g.torque);
-  }
-  const bool joints = !joints_->empty();
-  const bool contacts = !solver_.contacts().empty() || joints;
-  if (joints) {
-    joints_->WarmStart(&solver_bodies_);
-  }
-  if (contacts) {
     solver_.WarmStart(&solver_bodies_);
-    if (joints) joints_->Solve(&solver_bodies_, h_, /*use_bias=*/true);
-    solver_.Solve(&solver_bodies_, h_, /*use_bias=*/true);
+    SolveConstraints(/*use_bias=*/true);
   }
-  for (size_t i = 0; i < solver_bodies_.size(); ++i) {
-    SolverBody& b = solver_bodies_[i];
-    if (b.inv_mass == 0) continue;
-    b.x += h_ * b.v;
-    IntegrateAngular(i, b);
-    if (contacts) UpdateInverseInertia(i);
+  {
+    PhaseTimer timer(profile_, Phase::kIntegrate);
+    Integrate();
   }
-  if (contacts) {
-    if (joints) joints_->Solve(&solver_bodies_, h_, /*use_bias=*/false);
-    solver_.Solve(&solver_bodies_, h_, /*use_bias=*/false);
+  if (constrained) {
+    PhaseTimer timer(profile_, Phase::kSolve);
+    SolveConstraints(/*use_bias=*/false);
     solver_.Restitution(&solver_bodies_);
     state_.contacts_max = std::max(state_.contacts_max, solver_.ActiveCount());
   }
@@ -474,8 +419,48 @@ void World::Substep() {
   ++state_.substep;
   // From the count, never accumulated. Dividing by the substep rate (an exact integer for
   // the usual timesteps) gives the correctly rounded time, so 0.22 s reads "0.22".
-  state_.time = static_cast<double>(state_.substep) / (model_.substeps / model_.timestep);
+  state_.time = static_cast<double>(state_.substep) /
+                (compiled_.model.substeps / compiled_.model.timestep);
   SpawnBodies();
+}
+
+// Gravity, damping, and the actuator force and torque held over the timestep.
+void World::ApplyForces() {
+  const double h = compiled_.h;
+  for (size_t i = 0; i < solver_bodies_.size(); ++i) {
+    SolverBody& b = solver_bodies_[i];
+    if (b.inv_mass == 0) continue;
+    b.v += h * compiled_.model.gravity;
+    if (const double d = compiled_.model.bodies[i].damping; d > 0) {
+      // Implicit in h, so any damping stays stable: v /= 1 + h d.
+      b.v /= 1 + h * d;
+      b.w /= 1 + h * d;
+    }
+    const GuidanceState& g = state_.guidance[i];
+    if (g.has_translation) b.v += h * b.inv_mass * g.force;
+    if (g.has_rotation) b.w += h * (b.inv_inertia * g.torque);
+  }
+}
+
+// One sweep of the joints, then the contacts: with the bias that corrects position errors
+// (the paper's displacement constraints), or without it (the relax sweep).
+void World::SolveConstraints(bool use_bias) {
+  if (!compiled_.joints.empty()) {
+    compiled_.joints.Solve(&solver_bodies_, compiled_.h, use_bias, &state_.joint_impulses);
+  }
+  solver_.Solve(&solver_bodies_, compiled_.h, use_bias);
+}
+
+// Positions and orientations from the solved velocities over h.
+void World::Integrate() {
+  const bool constrained = !solver_.contacts().empty() || !compiled_.joints.empty();
+  for (size_t i = 0; i < solver_bodies_.size(); ++i) {
+    SolverBody& b = solver_bodies_[i];
+    if (b.inv_mass == 0) continue;
+    b.x += compiled_.h * b.v;
+    IntegrateAngular(i, b);
+    if (constrained) UpdateInverseInertia(i);
+  }
 }
 
 // Torque-free rotation over h, gyroscopic term included. Isotropic bodies rotate about their
@@ -485,9 +470,9 @@ void World::Substep() {
 // composed as 1(h/2) 2(h/2) 3(h) 2(h/2) 1(h/2). Every sub-flow keeps the world angular momentum
 // exactly, and the energy error stays bounded at O(h^2) with no drift.
 void World::IntegrateAngular(size_t i, SolverBody& b) const {
-  const RigidInfo& info = info_[i];
+  const RigidInfo& info = compiled_.info[i];
   if (info.isotropic) {
-    b.q = (QuatFromRotationVector(b.w * h_) * b.q).normalized();
+    b.q = (QuatFromRotationVector(b.w * compiled_.h) * b.q).normalized();
     return;
   }
   Quat world_from_principal = b.q * info.body_from_principal;
@@ -499,11 +484,11 @@ void World::IntegrateAngular(size_t i, SolverBody& b) const {
     world_from_principal = world_from_principal * r;
     L = r.conjugate() * L;
   };
-  rotate_about(0, 0.5 * h_);
-  rotate_about(1, 0.5 * h_);
-  rotate_about(2, h_);
-  rotate_about(1, 0.5 * h_);
-  rotate_about(0, 0.5 * h_);
+  rotate_about(0, 0.5 * compiled_.h);
+  rotate_about(1, 0.5 * compiled_.h);
+  rotate_about(2, compiled_.h);
+  rotate_about(1, 0.5 * compiled_.h);
+  rotate_about(0, 0.5 * compiled_.h);
   world_from_principal.normalize();
   b.q = (world_from_principal * info.body_from_principal.conjugate()).normalized();
   b.w = world_from_principal * L.cwiseQuotient(J);

@@ -1,9 +1,8 @@
 #pragma once
-// The rigid-body world: the mutable State of a Model, advanced one control timestep at a
-// time by World::Step (the paper's animation step, Figure 2).
+// The rigid-body world: a State, and the CompiledModel of its Model, advanced one control
+// timestep at a time by World::Step (the paper's animation step, Figure 2).
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,25 +10,12 @@
 #include "math/spline.h"
 #include "math/types.h"
 #include "scene/model.h"
+#include "sim/compiled_model.h"
 #include "sim/contact_solver.h"
 #include "sim/joint_solver.h"
-#include "sim/mass.h"
+#include "core/profile.h"
 
 namespace guidesim {
-
-// What never changes for a body during a run, derived once from the Model.
-struct RigidInfo {
-  bool is_static = false;
-  double mass = 0;               // (unit: kg); 0 for static bodies
-  double inv_mass = 0;           // (unit: 1/kg); 0 for static bodies
-  Vec3 com_local{0, 0, 0};       // centre of mass in the body frame (unit: m)
-  Mat3 inertia_body = Mat3::Zero();  // about the centre of mass, body axes (kg m^2)
-  Vec3 principal_moments{0, 0, 0};   // eigenvalues of inertia_body (kg m^2)
-  Quat body_from_principal = Quat::Identity();  // principal axes expressed in the body frame
-  bool isotropic = false;        // all principal moments equal (spheres, cubes)
-  double bounding_radius = 0;    // of the shape about the centre of mass (unit: m)
-  double spawn_time = 0;         // (unit: s)
-};
 
 struct BodyState {
   Vec3 x{0, 0, 0};               // world position of the centre of mass (unit: m)
@@ -64,25 +50,42 @@ struct GuidanceState {
   bool predicted = false;        // a prediction exists (from the second timestep on)
 };
 
+// Everything that changes during a run, at a timestep boundary. With the Model it is the
+// whole of a World: World(model, state) continues bit for bit as the World it was copied
+// from (sim/state_io.h serializes it for the simulation cache's checkpoints).
 struct State {
   std::int64_t substep = 0;      // physics substeps done since t = 0
   std::int64_t step = 0;         // control timesteps done since t = 0
   double time = 0;               // substep / (substeps / dt), from the count (unit: s)
-  std::vector<BodyState> bodies;
-  std::vector<GuidanceState> guidance;  // one per body
+  std::vector<BodyState> bodies;          // one per Model::bodies entry (spawn flags too)
+  std::vector<GuidanceState> guidance;    // one per body: targets, sensors, actuators
+  // The contact solver's impulses at the end of the last timestep: they warm-start the
+  // contacts of the next one (sorted by body pair, as the contacts are).
+  std::vector<ContactImpulse> contact_impulses;
+  std::vector<JointImpulse> joint_impulses;  // one per Model::joints entry
   int contacts_max = 0;          // most contact points pushing in one substep so far
+  // Empty while the simulation is sound; else why it stopped (World::failure()).
+  std::string failure;
 };
 
 class World {
  public:
+  // The state at t = 0, as the Model says, with the guidance of the first timestep done.
   explicit World(const Model& model);
+  // A World that continues from `state`, a State of a World of the same Model (made by a
+  // run of it or read back by DecodeState, which checks it fits): it goes on exactly as the
+  // World the state was taken from.
+  World(const Model& model, State state);
 
-  const Model& model() const { return model_; }
+  const Model& model() const { return compiled_.model; }
+  const CompiledModel& compiled() const { return compiled_; }
   const State& state() const { return state_; }
-  const RigidInfo& info(size_t body) const { return info_[body]; }
+  const RigidInfo& info(size_t body) const { return compiled_.info[body]; }
   // The translation path of body i, or null if it has no translation actuator.
-  const CardinalSpline* path(size_t i) const { return paths_[i] ? &*paths_[i] : nullptr; }
-  double SubstepLength() const { return h_; }
+  const CardinalSpline* path(size_t i) const {
+    return compiled_.paths[i] ? &*compiled_.paths[i] : nullptr;
+  }
+  double SubstepLength() const { return compiled_.h; }
 
   // World position of body `i`'s frame origin (the CSV's p*): x - R com_local.
   Vec3 OriginPosition(size_t i) const;
@@ -91,8 +94,10 @@ class World {
   Vec3 AngularMomentum(size_t i) const;
   double KineticEnergy(size_t i) const;
 
-  // Called after every physics substep with the states before and after it.
-  using SubstepObserver = std::function<void(const State& before, const State& after)>;
+  // Called after every physics substep with the bodies and time before it, and the state
+  // after it.
+  using SubstepObserver = std::function<void(const std::vector<BodyState>& before,
+                                             double time_before, const State& after)>;
 
   // One control timestep dt = model.timestep, made of model.substeps physics substeps.
   void Step(const SubstepObserver& observer = nullptr);
@@ -104,48 +109,61 @@ class World {
   // Empty while the simulation is sound; else why it stopped, e.g. "body 'ball' became
   // non-finite at t = 1.24 s" (see CheckHealth). Step() does nothing once it is set; the
   // state is then the broken one, for no further use.
-  const std::string& failure() const { return failure_; }
-  bool failed() const { return !failure_.empty(); }
+  const std::string& failure() const { return state_.failure; }
+  bool failed() const { return !state_.failure.empty(); }
   // Bounds past which a body's motion is taken for a blow-up (unit: m/s, rad/s).
   static constexpr double kMaxSpeed = 1e6;
   static constexpr double kMaxAngularSpeed = 1e6;
 
-  // The contacts found at the start of the last timestep (world points and normals).
+  // The contacts found at the start of the last timestep (world points and normals): found
+  // again from the poses every timestep, so not state (empty in a World made from a State
+  // until its first Step).
   const std::vector<Contact>& contacts() const { return contacts_; }
 
+  // The per-contact stiffness seam: when set, every contact found gets the softness this
+  // returns (its spring's hertz and damping ratio) instead of the rigid default, e.g. the
+  // contacts of a deformable body. Configuration, like the Model: not state.
+  using ContactSoftnessFn = std::function<ContactSoftness(const Contact&)>;
+  void SetContactSoftness(ContactSoftnessFn fn) { softness_fn_ = std::move(fn); }
+
+  // Times the phases of every following Step into *profile (null: no timing, the default).
+  void SetProfile(StepProfile* profile) { profile_ = profile; }
+
  private:
-  bool CheckHealth();
+  // The paper's Figure 2, one function per phase (see Step).
   void Guide();
   void Sense(size_t i);
   void Target(size_t i);
   void Actuate(size_t i);
-  Vec3 GuidedPosition(size_t i) const;
-  Mat3 WorldInertia(size_t i) const;
   void DetectContacts();
   void Substep();
+  void ApplyForces();
+  void SolveConstraints(bool use_bias);
+  void Integrate();
   void SpawnBodies();
+  bool CheckHealth();
+
+  Vec3 GuidedPosition(size_t i) const;
+  Mat3 WorldInertia(size_t i) const;
   void IntegrateAngular(size_t i, SolverBody& b) const;
   void LoadSolverBodies();
   void UpdateInverseInertia(size_t i);
   void StoreSolverBodies();
+  void Init();
 
-  const Model& model_;
-  std::vector<RigidInfo> info_;
+  CompiledModel compiled_;
   State state_;
-  double h_ = 0;                 // physics substep length (unit: s)
-  CollisionWorld collision_;
-  std::vector<double> friction_, restitution_;
-  // Scratch, reused every step.
+  // Scratch, rebuilt from the state every timestep or substep; never carries anything over.
   std::vector<CollisionPose> poses_;
   ContactQuery query_;
   std::vector<Contact> contacts_;
   ContactSolver solver_;
-  std::optional<JointSolver> joints_;
-  std::vector<std::optional<CardinalSpline>> paths_;      // per body, translation actuator
-  std::vector<std::optional<QuatSpline>> rotation_paths_;  // per body, rotation actuator
   std::vector<SolverBody> solver_bodies_;
   std::vector<char> touching_;   // per body: touched another body in the last timestep
-  std::string failure_;          // see failure()
+  std::vector<BodyState> before_;  // the bodies before the substep, for the observer
+  std::vector<ContactSoftness> softness_;  // per contact, when softness_fn_ is set
+  ContactSoftnessFn softness_fn_;
+  StepProfile* profile_ = nullptr;
 };
 
 }  // namespace guidesim

@@ -6,3 +6,4 @@ guidesim_test(app_cli_robustness_test SOURCES cli_robustness_test.cpp LIBS guide
 add_dependencies(app_cli_robustness_test guidesim)
 guidesim_test(app_guard_cli_test SOURCES guard_cli_test.cpp LIBS guidesim_io)
 add_dependencies(app_guard_cli_test guidesim)
+guidesim_test(app_cache_cli_test SOURCES cache_cli_test.cpp LIBS guidesim_core)

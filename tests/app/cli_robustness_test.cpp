@@ -133,11 +133,11 @@ fs::path LongScene(const fs::path& dir) {
 
 TEST(CliRobust, DefaultOutputFolderIsOnePlainComponent) {
   fs::path dir;
-  EXPECT_EQ(DefaultOutputFolder("shot_1", &dir), "");
+  EXPECT_TRUE(DefaultOutputFolder("shot_1", &dir).ok());
   EXPECT_EQ(dir, fs::path("out") / "shot_1");
   for (const char* bad : {"", ".", "..", "../escape", "a/b", "/abs", "a\\b", "tab\there"}) {
     fs::path d;
-    const std::string e = DefaultOutputFolder(bad, &d);
+    const std::string e = DefaultOutputFolder(bad, &d).message();
     EXPECT_NE(e.find("cannot be a folder under out/"), std::string::npos) << bad << ": " << e;
     EXPECT_NE(e.find("-o"), std::string::npos) << e;
     EXPECT_TRUE(d.empty()) << bad;
@@ -327,7 +327,7 @@ TEST(CliRobust, SigtermStopsARenderWithAValidManifest) {
        at = manifest.find("\"frame_0", at + 1)) {
     ++listed;
     Image img;
-    EXPECT_EQ(ReadPng((out / manifest.substr(at + 1, 15)).string(), &img), "");
+    EXPECT_EQ(ReadPng((out / manifest.substr(at + 1, 15)).string(), &img).message(), "");
   }
   EXPECT_GE(listed, 3);
   EXPECT_FALSE(HasEntryContaining(out, ".tmp."));
@@ -517,9 +517,9 @@ struct DiffFolders {
       for (size_t k = 0; k < im.rgb.size(); ++k) im.rgb[k] = static_cast<std::uint8_t>(k * 7 + i);
       char n[32];
       std::snprintf(n, sizeof n, "frame_%05d.png", i);
-      EXPECT_EQ(WritePng((ref / n).string(), im), "");
+      EXPECT_EQ(WritePng((ref / n).string(), im).message(), "");
       if (i == 1) im.rgb[0] = static_cast<std::uint8_t>(im.rgb[0] + 2);  // PSNR 70.8 dB
-      EXPECT_EQ(WritePng((cand / n).string(), im), "");
+      EXPECT_EQ(WritePng((cand / n).string(), im).message(), "");
     }
   }
   std::string Args() const { return "diff " + Q(ref) + " " + Q(cand); }
@@ -546,7 +546,8 @@ TEST(CliRobust, DiffSummaryAndHeatMapsOnlyWhereFramesDiffer) {
   fs::create_directories(heat);
   {
     Image stale(20, 10);
-    ASSERT_EQ(WritePng((heat / "frame_00002.png").string(), stale), "");  // an old run's map
+    // An old run's map.
+    ASSERT_EQ(WritePng((heat / "frame_00002.png").string(), stale).message(), "");
   }
   const CmdResult r = RunIn(f.root, f.Args() + " --summary --out " + Q(heat));
   EXPECT_EQ(r.status, 1);

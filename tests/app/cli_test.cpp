@@ -148,7 +148,7 @@ TEST(Cli, RenderWritesFramesDeterministically) {
     ASSERT_FALSE(a.empty()) << name;
     EXPECT_EQ(a, Slurp(dir / "b" / name)) << name;
     Image img;
-    ASSERT_EQ(ReadPng((dir / "a" / name).string(), &img), "");
+    ASSERT_EQ(ReadPng((dir / "a" / name).string(), &img).message(), "");
     EXPECT_EQ(img.width, 96);
     EXPECT_EQ(img.height, 64);
   }
@@ -177,7 +177,7 @@ TEST(Cli, RenderFrameRangeAndSize) {
   EXPECT_EQ(names, (std::vector<std::string>{"frame_00002.png", "frame_00003.png",
                                              "frame_00004.png"}));
   Image img;
-  ASSERT_EQ(ReadPng((dir / "frame_00003.png").string(), &img), "");
+  ASSERT_EQ(ReadPng((dir / "frame_00003.png").string(), &img).message(), "");
   EXPECT_EQ(img.width, 40);
   EXPECT_EQ(img.height, 30);
   // The same frame from a full run is identical: the range still simulates from t = 0.
@@ -461,7 +461,7 @@ TEST(Cli, InterruptLeavesAValidManifest) {
        at = manifest.find("\"frame_0", at + 1)) {
     ++listed;
     Image img;
-    EXPECT_EQ(ReadPng((dir / "out" / manifest.substr(at + 1, 15)).string(), &img), "");
+    EXPECT_EQ(ReadPng((dir / "out" / manifest.substr(at + 1, 15)).string(), &img).message(), "");
   }
   EXPECT_GT(listed, 0);
   EXPECT_LT(listed, 601);  // it really stopped early
@@ -503,7 +503,7 @@ TEST(Cli, FullDiskLeavesNoTruncatedFrame) {
     if (e.path().extension() != ".png") continue;
     ++pngs;
     Image img;
-    EXPECT_EQ(ReadPng(e.path().string(), &img), "") << e.path();
+    EXPECT_EQ(ReadPng(e.path().string(), &img).message(), "") << e.path();
   }
   EXPECT_LT(pngs, 6);  // it did run out of space
   std::system(("umount " + mnt.string()).c_str());

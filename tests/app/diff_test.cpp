@@ -48,7 +48,9 @@ std::string Name(int i) {
   return buf;
 }
 
-void Write(const fs::path& p, const Image& im) { ASSERT_EQ(WritePng(p.string(), im), ""); }
+void Write(const fs::path& p, const Image& im) {
+  ASSERT_EQ(WritePng(p.string(), im).message(), "");
+}
 
 // REF and NEW folders with frames 0..n-1, identical.
 struct Folders {
@@ -214,7 +216,7 @@ TEST(Cli_diff, OutWritesHeatMaps) {
   EXPECT_FALSE(fs::exists(out / Name(2)));
   for (int i = 1; i < 2; ++i) {
     Image h;
-    ASSERT_EQ(ReadPng((out / Name(i)).string(), &h), "") << i;
+    ASSERT_EQ(ReadPng((out / Name(i)).string(), &h).message(), "") << i;
     ASSERT_EQ(h.width, kW);
     ASSERT_EQ(h.height, kH);
     for (int y = 0; y < kH; ++y) {

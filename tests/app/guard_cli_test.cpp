@@ -49,7 +49,7 @@ TEST(guard_cli, RenderStopsWithSoundFramesAndManifest) {
     const std::string name = e.path().filename().string();
     if (name.rfind("frame_", 0) != 0) continue;
     Image image;
-    EXPECT_EQ(ReadPng(e.path().string(), &image), "") << name;
+    EXPECT_EQ(ReadPng(e.path().string(), &image).message(), "") << name;
     EXPECT_EQ(image.width, 16);
     ++frames;
   }

@@ -66,7 +66,10 @@ void BM_FindContactsPile(benchmark::State& state) {
     }
     contacts.clear();
     state.ResumeTiming();
-    world.FindContacts(poses, query, &contacts);
+    if (Status s = world.FindContacts(poses, query, &contacts); !s.ok()) {
+      state.SkipWithError(s.message().c_str());
+      break;
+    }
     benchmark::DoNotOptimize(contacts.data());
     found = contacts.size();
     ++calls;
@@ -136,7 +139,10 @@ void BM_BoxBoxOwn(benchmark::State& state) {
   std::vector<Contact> out;
   for (auto _ : state) {
     out.clear();
-    world.FindContacts(poses, {}, &out);
+    if (Status s = world.FindContacts(poses, {}, &out); !s.ok()) {
+      state.SkipWithError(s.message().c_str());
+      break;
+    }
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["contacts"] = static_cast<double>(out.size());

@@ -36,10 +36,9 @@ void RunShot(benchmark::State& state, int encode_threads) {
   options.height = 720;
   options.samples = 4;
   options.shadows = true;
-  std::string error;
-  auto renderer = Renderer::Create(model, options, &error);
-  if (!renderer) {
-    state.SkipWithError(error.c_str());
+  std::unique_ptr<Renderer> renderer;
+  if (const Status s = Renderer::Create(model, options, &renderer); !s.ok()) {
+    state.SkipWithError(s.message().c_str());
     return;
   }
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "guidesim_bench_pipe";
@@ -47,23 +46,22 @@ void RunShot(benchmark::State& state, int encode_threads) {
   Image image;
   {  // warm-up frame: shader compilation
     World w(model);
-    RunFrames(w, 0, 0, [&](int, const std::vector<BodyPose>& p) {
-      return renderer->Render(p, &image, &error);
-    });
+    RunFrames(w, 0, 0, [&](const FrameSnapshot& f) { return renderer->Render(f, &image).ok(); });
   }
   int frames = 0;
   for (auto _ : state) {
     World world(model);
     FrameWriter writer(encode_threads < 0 ? 0 : encode_threads);
-    RunFrames(world, 0, 59, [&](int i, const std::vector<BodyPose>& poses) {
-      renderer->Render(poses, &image, &error);
+    RunFrames(world, 0, 59, [&](const FrameSnapshot& f) {
+      if (!renderer->Render(f, &image).ok()) return false;
       if (encode_threads >= 0) {
-        writer.Submit((dir / ("frame_" + std::to_string(i) + ".png")).string(), std::move(image));
+        writer.Submit((dir / ("frame_" + std::to_string(f.frame) + ".png")).string(),
+                      std::move(image));
       }
       ++frames;
       return true;
     });
-    writer.Finish();
+    (void)writer.Finish();
   }
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
 }

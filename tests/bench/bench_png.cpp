@@ -25,18 +25,15 @@ const Image& DemoFrame() {
     RenderOptions options = RenderOptions::FromModel(model);
     options.width = 1280;
     options.height = 720;
-    std::string error;
-    auto renderer = Renderer::Create(model, options, &error);
-    if (!renderer) {
-      std::fprintf(stderr, "%s\n", error.c_str());
+    std::unique_ptr<Renderer> renderer;
+    if (const Status s = Renderer::Create(model, options, &renderer); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
       std::abort();
     }
     World world(model);
     Image img;
     // Frame 30 (t = 1 s): the bodies are in the air, spread over the picture.
-    RunFrames(world, 30, 30, [&](int, const std::vector<BodyPose>& poses) {
-      return renderer->Render(poses, &img, &error);
-    });
+    RunFrames(world, 30, 30, [&](const FrameSnapshot& f) { return renderer->Render(f, &img).ok(); });
     return img;
   }();
   return image;
@@ -48,7 +45,10 @@ void BM_EncodePng1280x720(benchmark::State& state) {
   PngOptions options;
   options.compression_level = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    EncodePng(img, &bytes, options);
+    if (Status s = EncodePng(img, &bytes, options); !s.ok()) {
+      state.SkipWithError(s.message().c_str());
+      break;
+    }
     benchmark::DoNotOptimize(bytes.data());
   }
   state.counters["bytes"] = static_cast<double>(bytes.size());

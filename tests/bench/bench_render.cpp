@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "render/renderer.h"
@@ -31,16 +32,16 @@ void BM_RenderFrame(benchmark::State& state) {
   const Model model = testing::ManyPrimitivesScene(1280, 720, samples, 49);
   RenderOptions options = RenderOptions::FromModel(model);
   options.shadows = shadows;
-  std::string error;
-  auto renderer = Renderer::Create(model, options, &error);
-  if (!renderer) {
-    state.SkipWithError(error.c_str());
+  std::unique_ptr<Renderer> renderer;
+  if (const Status s = Renderer::Create(model, options, &renderer); !s.ok()) {
+    state.SkipWithError(s.message().c_str());
     return;
   }
-  std::vector<BodyPose> poses = testing::InitialPoses(model);
+  FrameSnapshot snapshot = testing::InitialSnapshot(model);
+  std::vector<BodyPose>& poses = snapshot.poses;
   Image image;
-  if (!renderer->Render(poses, &image, &error)) {  // warm-up: shader compilation
-    state.SkipWithError(error.c_str());
+  if (const Status s = renderer->Render(snapshot, &image); !s.ok()) {  // warm-up: shaders
+    state.SkipWithError(s.message().c_str());
     return;
   }
   int frame = 0;
@@ -52,8 +53,9 @@ void BM_RenderFrame(benchmark::State& state) {
       poses[i].position.y() = model.bodies[i].position.y() + 0.2 * std::sin(0.1 * frame + static_cast<double>(i));
     }
     const auto start = std::chrono::steady_clock::now();
-    if (!renderer->Render(poses, &image, &error)) {
-      state.SkipWithError(error.c_str());
+    snapshot.frame = frame;
+    if (const Status s = renderer->Render(snapshot, &image); !s.ok()) {
+      state.SkipWithError(s.message().c_str());
       return;
     }
     const std::chrono::duration<double, std::milli> took = std::chrono::steady_clock::now() - start;

@@ -1,1 +1,2 @@
 guidesim_test(collision_test SOURCES collision_test.cpp LIBS guidesim_collision)
+guidesim_test(collision_dispatch_test SOURCES dispatch_test.cpp LIBS guidesim_collision)

@@ -120,7 +120,8 @@ struct Scene {
   std::vector<Contact> Run() {
     if (!world) world = std::make_unique<CollisionWorld>(model);
     std::vector<Contact> out;
-    world->FindContacts(poses, query, &out);
+    const Status status = world->FindContacts(poses, query, &out);
+    EXPECT_TRUE(status.ok()) << status.message();
     for (const Contact& c : out) {
       EXPECT_LT(c.body_a, c.body_b);
       EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
@@ -836,7 +837,7 @@ TEST(Determinism, SameInputsSameOutput) {
   auto b = s.Run();
   CollisionWorld fresh(s.model);
   std::vector<Contact> c;
-  fresh.FindContacts(s.poses, s.query, &c);
+  ASSERT_TRUE(fresh.FindContacts(s.poses, s.query, &c).ok());
   ASSERT_GT(a.size(), 50u);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.size(), c.size());

@@ -33,12 +33,12 @@ TEST(AtomicFile, UncommittedLeavesNoFile) {
   const std::string path = (dir / "out.txt").string();
   {
     AtomicFile f(path);
-    ASSERT_EQ(f.Open(), "");
+    ASSERT_EQ(f.Open().message(), "");
     std::fputs("partial", f.file());
   }  // destroyed without Commit: as if interrupted
   EXPECT_FALSE(fs::exists(path));
   EXPECT_TRUE(fs::is_empty(dir));
-  ASSERT_EQ(WriteFileAtomically(path, "whole"), "");
+  ASSERT_EQ(WriteFileAtomically(path, "whole").message(), "");
   std::ifstream in(path);
   std::string s;
   in >> s;

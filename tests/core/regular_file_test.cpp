@@ -24,12 +24,12 @@ class RegularFile : public test::TempDirTest {
   static std::string Why(const std::string& path, std::uint64_t limit = 1000,
                          std::string* bytes = nullptr) {
     std::string got = "untouched";
-    const std::string why = ReadRegularFile(path, limit, &got);
-    if (!why.empty()) {
+    const Status status = ReadRegularFile(path, limit, &got);
+    if (!status.ok()) {
       EXPECT_EQ(got, "") << "nothing is returned with a reason";
     }
     if (bytes) *bytes = got;
-    return why;
+    return status.message();
   }
 };
 
@@ -112,8 +112,9 @@ TEST_F(RegularFile, ReadsPastTheSizeFstatGaveButNotPastTheLimit) {
 }
 
 TEST_F(RegularFile, OpenRegularFileStreamsRegularFilesOnly) {
-  std::string why = "untouched";
-  std::FILE* f = OpenRegularFile(Write("a", "abc"), &why);
+  std::FILE* f = nullptr;
+  const Status opened = OpenRegularFile(Write("a", "abc"), &f);
+  ASSERT_TRUE(opened.ok()) << opened.message();
   ASSERT_NE(f, nullptr);
   char buf[4] = {};
   EXPECT_EQ(std::fread(buf, 1, 3, f), 3u);
@@ -121,12 +122,12 @@ TEST_F(RegularFile, OpenRegularFileStreamsRegularFilesOnly) {
   std::fclose(f);
   const fs::path fifo = dir_ / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  EXPECT_EQ(OpenRegularFile(fifo.string(), &why), nullptr);
-  EXPECT_EQ(why, "it is not a regular file but a FIFO");
-  EXPECT_EQ(OpenRegularFile(dir_.string(), &why), nullptr);
-  EXPECT_EQ(why, "it is a directory");
-  EXPECT_EQ(OpenRegularFile((dir_ / "nope").string(), &why), nullptr);
-  EXPECT_EQ(why, "no such file");
+  EXPECT_EQ(OpenRegularFile(fifo.string(), &f).message(), "it is not a regular file but a FIFO");
+  EXPECT_EQ(f, nullptr);
+  EXPECT_EQ(OpenRegularFile(dir_.string(), &f).message(), "it is a directory");
+  EXPECT_EQ(f, nullptr);
+  EXPECT_EQ(OpenRegularFile((dir_ / "nope").string(), &f).message(), "no such file");
+  EXPECT_EQ(f, nullptr);
 }
 
 }  // namespace

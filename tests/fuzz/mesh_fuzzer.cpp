@@ -64,7 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   guidesim::MeshIsolation limits;
   limits.seconds = 5;
   const std::string error =
-      guidesim::ReadMeshFileIsolated(path, guidesim::Vec3(1, 1, 1), &mesh, limits);
+      guidesim::ReadMeshFileIsolated(path, guidesim::Vec3(1, 1, 1), &mesh, limits).message();
   std::remove(path.c_str());
   if (!error.empty()) return 0;
   // ReadMeshFile promises triangles over its own vertices.

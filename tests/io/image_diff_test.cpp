@@ -4,10 +4,24 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <stdexcept>
 
 namespace guidesim {
 namespace {
+
+// CompareImages of same-size images (the test fails if it does not succeed).
+ImageDiff Diff(const Image& a, const Image& b, int threshold = 0) {
+  ImageDiff d;
+  const Status s = CompareImages(a, b, threshold, &d);
+  EXPECT_TRUE(s.ok()) << s.message();
+  return d;
+}
+
+Image Heat(const Image& a, const Image& b) {
+  Image h;
+  const Status s = HeatMap(a, b, &h);
+  EXPECT_TRUE(s.ok()) << s.message();
+  return h;
+}
 
 Image Gradient(int w, int h) {
   Image im(w, h);
@@ -24,12 +38,12 @@ Image Gradient(int w, int h) {
 
 TEST(image_diff, IdenticalImages) {
   const Image a = Gradient(7, 5), b = a;
-  EXPECT_EQ(MaxChannelDiff(a, b), 0);
-  EXPECT_EQ(DifferingPixels(a, b, 0), 0);
-  EXPECT_EQ(DifferingFraction(a, b, 0), 0.0);
-  EXPECT_TRUE(std::isinf(Psnr(a, b)));
-  EXPECT_GT(Psnr(a, b), 0.0);
-  const Image h = HeatMap(a, b);
+  EXPECT_EQ(Diff(a, b).max_channel_diff, 0);
+  EXPECT_EQ(Diff(a, b, 0).differing_pixels, 0);
+  EXPECT_EQ(Diff(a, b, 0).differing_fraction, 0.0);
+  EXPECT_TRUE(std::isinf(Diff(a, b).psnr));
+  EXPECT_GT(Diff(a, b).psnr, 0.0);
+  const Image h = Heat(a, b);
   ASSERT_EQ(h.width, 7);
   ASSERT_EQ(h.height, 5);
   for (std::uint8_t v : h.rgb) EXPECT_EQ(v, 0);
@@ -40,17 +54,17 @@ TEST(image_diff, OnePixelOneChannelBy10) {
   const Image a = Gradient(w, hgt);
   Image b = a;
   b.Pixel(3, 2)[1] = static_cast<std::uint8_t>(b.Pixel(3, 2)[1] + 10);
-  EXPECT_EQ(MaxChannelDiff(a, b), 10);
-  EXPECT_EQ(MaxChannelDiff(b, a), 10);
-  EXPECT_EQ(DifferingPixels(a, b, 0), 1);
-  EXPECT_DOUBLE_EQ(DifferingFraction(a, b, 0), 1.0 / n);
-  EXPECT_DOUBLE_EQ(DifferingFraction(a, b, 9), 1.0 / n);
-  EXPECT_EQ(DifferingFraction(a, b, 10), 0.0);  // "more than N"
+  EXPECT_EQ(Diff(a, b).max_channel_diff, 10);
+  EXPECT_EQ(Diff(b, a).max_channel_diff, 10);
+  EXPECT_EQ(Diff(a, b, 0).differing_pixels, 1);
+  EXPECT_DOUBLE_EQ(Diff(a, b, 0).differing_fraction, 1.0 / n);
+  EXPECT_DOUBLE_EQ(Diff(a, b, 9).differing_fraction, 1.0 / n);
+  EXPECT_EQ(Diff(a, b, 10).differing_fraction, 0.0);  // "more than N"
   const double expected = 10.0 * std::log10(255.0 * 255.0 / (100.0 / (3.0 * n)));
-  EXPECT_DOUBLE_EQ(Psnr(a, b), expected);
-  EXPECT_DOUBLE_EQ(Psnr(b, a), expected);
+  EXPECT_DOUBLE_EQ(Diff(a, b).psnr, expected);
+  EXPECT_DOUBLE_EQ(Diff(b, a).psnr, expected);
 
-  const Image h = HeatMap(a, b);
+  const Image h = Heat(a, b);
   for (int y = 0; y < hgt; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::uint8_t* p = h.Pixel(x, y);
@@ -63,9 +77,9 @@ TEST(image_diff, OnePixelOneChannelBy10) {
 TEST(image_diff, PsnrOfAMaximalDifferenceIsZero) {
   Image a(4, 4), b(4, 4);
   for (auto& v : b.rgb) v = 255;
-  EXPECT_EQ(MaxChannelDiff(a, b), 255);
-  EXPECT_DOUBLE_EQ(DifferingFraction(a, b, 254), 1.0);
-  EXPECT_DOUBLE_EQ(Psnr(a, b), 0.0);
+  EXPECT_EQ(Diff(a, b).max_channel_diff, 255);
+  EXPECT_DOUBLE_EQ(Diff(a, b, 254).differing_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(Diff(a, b).psnr, 0.0);
 }
 
 TEST(image_diff, HeatRampBlueRedYellow) {
@@ -93,19 +107,28 @@ TEST(image_diff, HeatRampBlueRedYellow) {
   }
 }
 
-TEST(image_diff, SizeMismatchThrows) {
+TEST(image_diff, SizeMismatchIsAnError) {
   const Image a(4, 3), b(3, 4);
-  EXPECT_THROW(MaxChannelDiff(a, b), std::invalid_argument);
-  EXPECT_THROW(DifferingFraction(a, b, 0), std::invalid_argument);
-  EXPECT_THROW(Psnr(a, b), std::invalid_argument);
-  EXPECT_THROW(HeatMap(a, b), std::invalid_argument);
+  ImageDiff d;
+  d.max_channel_diff = 7;  // reset by the call
+  const Status s = CompareImages(a, b, 0, &d);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "image sizes differ: 4x3 vs 3x4");
+  EXPECT_EQ(d.max_channel_diff, 0);
+  Image h(2, 2);
+  EXPECT_EQ(HeatMap(a, b, &h).message(), "image sizes differ: 4x3 vs 3x4");
+  EXPECT_EQ(h.width, 2) << "*out untouched on an error";
+  // Same pixel count, other shape: still a mismatch.
+  EXPECT_EQ(CompareImages(Image(6, 2), Image(4, 3), 0, &d).message(),
+            "image sizes differ: 6x2 vs 4x3");
 }
 
 TEST(image_diff, EmptyImages) {
   const Image a, b;
-  EXPECT_EQ(MaxChannelDiff(a, b), 0);
-  EXPECT_EQ(DifferingFraction(a, b, 0), 0.0);
-  EXPECT_TRUE(std::isinf(Psnr(a, b)));
+  EXPECT_EQ(Diff(a, b).max_channel_diff, 0);
+  EXPECT_EQ(Diff(a, b, 0).differing_fraction, 0.0);
+  EXPECT_EQ(Diff(a, b).pixels, 0);
+  EXPECT_TRUE(std::isinf(Diff(a, b).psnr));
 }
 
 }  // namespace

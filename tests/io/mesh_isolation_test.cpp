@@ -30,7 +30,7 @@ Outcome Read(const std::string& path, const MeshIsolation& limits) {
   const auto t0 = std::chrono::steady_clock::now();
   TriMesh mesh;
   Outcome o;
-  o.error = ReadMeshFileIsolated(path, Vec3(1, 1, 1), &mesh, limits);
+  o.error = ReadMeshFileIsolated(path, Vec3(1, 1, 1), &mesh, limits).message();
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.error.empty()) {
     EXPECT_TRUE(mesh.triangles.empty());
@@ -42,8 +42,8 @@ Outcome Read(const std::string& path, const MeshIsolation& limits) {
 TEST(mesh_isolation, GoodFilesReadAsInProcess) {
   for (const char* name : {"torus.ply", "cube.obj", "sphere.stl", "cone.glb", "bird_body.obj"}) {
     TriMesh direct, isolated;
-    ASSERT_EQ(ReadMeshFile(kAssets + name, Vec3(1, 2, 3), &direct), "") << name;
-    ASSERT_EQ(ReadMeshFileIsolated(kAssets + name, Vec3(1, 2, 3), &isolated), "") << name;
+    ASSERT_EQ(ReadMeshFile(kAssets + name, Vec3(1, 2, 3), &direct).message(), "") << name;
+    ASSERT_EQ(ReadMeshFileIsolated(kAssets + name, Vec3(1, 2, 3), &isolated).message(), "") << name;
     ASSERT_EQ(direct.vertices.size(), isolated.vertices.size()) << name;
     ASSERT_EQ(direct.triangles, isolated.triangles) << name;
     for (size_t i = 0; i < direct.vertices.size(); ++i) {
@@ -55,9 +55,9 @@ TEST(mesh_isolation, GoodFilesReadAsInProcess) {
 TEST(mesh_isolation, ErrorsOfTheReaderComeThroughUnchanged) {
   TriMesh direct, isolated;
   const std::string path = kAssets + "README.md";
-  const std::string e = ReadMeshFile(path, Vec3(1, 1, 1), &direct);
+  const std::string e = ReadMeshFile(path, Vec3(1, 1, 1), &direct).message();
   ASSERT_NE(e, "");
-  EXPECT_EQ(ReadMeshFileIsolated(path, Vec3(1, 1, 1), &isolated), e);
+  EXPECT_EQ(ReadMeshFileIsolated(path, Vec3(1, 1, 1), &isolated).message(), e);
 }
 
 // Every file the fuzzer saved: an error or a mesh, never a crash or a hang of this process.
@@ -81,12 +81,12 @@ TEST(mesh_isolation, FuzzerFindingsNeverTakeTheProcess) {
 }
 
 // Each way a reader can fail inside the child, made on purpose.
-std::string Isolated(const std::function<std::string(TriMesh*)>& read, double seconds = 5) {
+std::string Isolated(const std::function<Status(TriMesh*)>& read, double seconds = 5) {
   MeshIsolation limits;
   limits.seconds = seconds;
   limits.memory_bytes = std::size_t{1} << 30;
   TriMesh mesh;
-  const std::string e = RunMeshReaderIsolated(read, &mesh, limits);
+  const std::string e = RunMeshReaderIsolated(read, &mesh, limits).message();
   if (!e.empty()) {
     EXPECT_TRUE(mesh.triangles.empty());
   }
@@ -97,7 +97,7 @@ TEST(mesh_isolation, HangIsCutAtTheBudget) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string e = Isolated([](TriMesh*) {
     for (;;) pause();
-    return std::string();
+    return OkStatus();
   }, 0.5);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(e, "cannot be read: the mesh reader (assimp) did not finish within 0.5 s, the limit "
@@ -106,13 +106,13 @@ TEST(mesh_isolation, HangIsCutAtTheBudget) {
 }
 
 TEST(mesh_isolation, CrashIsAnError) {
-  EXPECT_EQ(Isolated([](TriMesh*) -> std::string { std::abort(); }),
+  EXPECT_EQ(Isolated([](TriMesh*) -> Status { std::abort(); }),
             "cannot be read: the mesh reader (assimp) crashed on this file (signal 6, SIGABRT); "
             "it is damaged or not a mesh of its format");
 }
 
 TEST(mesh_isolation, ExceptionIsAnError) {
-  EXPECT_EQ(Isolated([](TriMesh*) -> std::string { throw std::runtime_error("bad bytes"); }),
+  EXPECT_EQ(Isolated([](TriMesh*) -> Status { throw std::runtime_error("bad bytes"); }),
             "cannot be read (bad bytes)");
 }
 
@@ -120,7 +120,7 @@ TEST(mesh_isolation, ExceptionIsAnError) {
 TEST(mesh_isolation, MemoryPastTheBudgetIsAnError) {
   EXPECT_EQ(Isolated([](TriMesh* m) {
               m->vertices.resize(std::size_t{1} << 28);  // 6 GB of vertices, 1 GB allowed
-              return std::string();
+              return OkStatus();
             }),
             "cannot be read: the mesh reader needs more than the limit of 1.07 GB of memory for "
             "it");
@@ -133,8 +133,14 @@ TEST(mesh_isolation, ABigMeshComesBackWhole) {
   for (int i = 0; i + 2 < 300000; ++i) made.triangles.push_back({i, i + 1, i + 2});
   MeshIsolation limits;
   TriMesh got;
-  ASSERT_EQ(RunMeshReaderIsolated([&](TriMesh* m) { *m = made; return std::string(); }, &got,
-                                  limits), "");
+  ASSERT_EQ(RunMeshReaderIsolated(
+                [&](TriMesh* m) {
+                  *m = made;
+                  return OkStatus();
+                },
+                &got, limits)
+                .message(),
+            "");
   EXPECT_EQ(got.vertices, made.vertices);
   EXPECT_EQ(got.triangles, made.triangles);
 }

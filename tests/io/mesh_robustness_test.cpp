@@ -27,7 +27,7 @@ class MeshRobustness : public test::TempDirTest {
  protected:
   std::string Read(const std::string& path, const Vec3& scale = Vec3::Ones()) {
     mesh_ = TriMesh{};
-    return ReadMeshFile(path, scale, &mesh_);
+    return ReadMeshFile(path, scale, &mesh_).message();
   }
   TriMesh mesh_;
 };
@@ -300,34 +300,35 @@ TEST_F(MeshRobustness, FromMemory) {
                            "v 1 1 1\nv -1 1 1\nf 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\n"
                            "f 3 4 8 7\nf 4 1 5 8\n";
   TriMesh m;
-  ASSERT_EQ(ReadMeshFromMemory(cube, ".OBJ", Vec3::Ones(), &m), "");
+  ASSERT_EQ(ReadMeshFromMemory(cube, ".OBJ", Vec3::Ones(), &m).message(), "");
   EXPECT_EQ(m.vertices.size(), 8u);
   EXPECT_EQ(m.triangles.size(), 12u);
   EXPECT_TRUE(CheckTopology(m).closed());
   EXPECT_NEAR(std::abs(SignedVolume(m)), 8, 1e-12);
   // Same answers as from a file.
-  EXPECT_EQ(ReadMeshFromMemory(TetraPly("3 1 2 99999999"), "ply", Vec3::Ones(), &m),
+  EXPECT_EQ(ReadMeshFromMemory(TetraPly("3 1 2 99999999"), "ply", Vec3::Ones(), &m).message(),
             "has a face that uses vertex 99999999, out of range (face 3 of mesh 0, which has 4 "
             "vertices)");
-  EXPECT_EQ(ReadMeshFromMemory(Gltf(NodeChain(20000)), "gltf", Vec3::Ones(), &m),
+  EXPECT_EQ(ReadMeshFromMemory(Gltf(NodeChain(20000)), "gltf", Vec3::Ones(), &m).message(),
             "has its scene graph nested 20000 nodes deep (the limit is 1000)");
   // No file beside it is opened.
   std::string text = Gltf(NodeChain(1));
   const size_t at = text.find("data:application");
   text.replace(at, text.find('"', at) - at, "data.bin");
-  const std::string error = ReadMeshFromMemory(text, "gltf", Vec3::Ones(), &m);
+  const std::string error = ReadMeshFromMemory(text, "gltf", Vec3::Ones(), &m).message();
   EXPECT_NE(error.find("files beside a mesh read from memory are not opened"), std::string::npos)
       << error;
   // A PLY header that never ends used to make assimp loop forever.
   EXPECT_EQ(ReadMeshFromMemory("ply\nformat ascii 1.0\ncomment end_header\nelement vertex 9\n",
-                               "ply", Vec3::Ones(), &m),
+                               "ply", Vec3::Ones(), &m)
+                .message(),
             "cannot be read as a mesh (its PLY header has no end_header line)");
   // Garbage of every supported format: an error, never a crash.
   for (const char* ext : {"obj", "stl", "ply", "gltf", "glb", "off", ""}) {
     for (const std::string& bytes :
          {std::string("\x01\x02garbage"), std::string("ply\nformat ascii 1.0\nelement vertex 99\n"),
           std::string("glTF\x02\0\0\0\xff\xff\xff\xff", 12), std::string("{\"nodes\": [")}) {
-      EXPECT_NE(ReadMeshFromMemory(bytes, ext, Vec3::Ones(), &m), "") << ext;
+      EXPECT_NE(ReadMeshFromMemory(bytes, ext, Vec3::Ones(), &m).message(), "") << ext;
       EXPECT_TRUE(m.triangles.empty());
     }
   }
@@ -387,7 +388,7 @@ TEST_F(MeshRobustness, FineSphereReadsAndHullsWithinTolerance) {
   const MeshTopology topo = CheckTopology(mesh_);
   EXPECT_TRUE(topo.closed());
   TriMesh hull;
-  ASSERT_EQ(ConvexHull(mesh_.vertices, &hull), "");
+  ASSERT_EQ(ConvexHull(mesh_.vertices, &hull).message(), "");
   EXPECT_TRUE(CheckTopology(hull).closed());
   EXPECT_LE(hull.vertices.size(), mesh_.vertices.size());
   // Every vertex is inside the hull or within the tolerance outside it: the volumes agree.

@@ -20,7 +20,7 @@ std::string Asset(const std::string& name) {
 
 TriMesh ReadOrDie(const std::string& name, const Vec3& scale = Vec3::Ones()) {
   TriMesh mesh;
-  const std::string error = ReadMeshFile(Asset(name), scale, &mesh);
+  const std::string error = ReadMeshFile(Asset(name), scale, &mesh).message();
   EXPECT_EQ(error, "") << name;
   return mesh;
 }
@@ -154,7 +154,7 @@ TEST(mesh, WeldMergesEqualPositionsAndDropsCollapsedTriangles) {
 TEST(mesh, HullOfTheCube) {
   const TriMesh cube = ReadOrDie("cube.obj");
   TriMesh hull;
-  ASSERT_EQ(ConvexHull(cube.vertices, &hull), "");
+  ASSERT_EQ(ConvexHull(cube.vertices, &hull).message(), "");
   EXPECT_EQ(hull.vertices.size(), 8u);
   EXPECT_EQ(hull.triangles.size(), 12u);
   EXPECT_TRUE(CheckTopology(hull).closed());
@@ -169,7 +169,7 @@ TEST(mesh, HullOfTheCube) {
 TEST(mesh, HullOfTheSphereAndTheTorus) {
   const TriMesh sphere = ReadOrDie("sphere.stl");
   TriMesh hull;
-  ASSERT_EQ(ConvexHull(sphere.vertices, &hull), "");
+  ASSERT_EQ(ConvexHull(sphere.vertices, &hull).message(), "");
   EXPECT_EQ(hull.vertices.size(), 642u);
   EXPECT_TRUE(CheckTopology(hull).closed());
   EXPECT_NEAR(SignedVolume(hull), kSphereVolume, 0.01 * kSphereVolume);
@@ -177,7 +177,7 @@ TEST(mesh, HullOfTheSphereAndTheTorus) {
 
   // The torus's hull fills its hole: larger than the torus, only the outer ring of vertices.
   const TriMesh torus = ReadOrDie("torus.ply");
-  ASSERT_EQ(ConvexHull(torus.vertices, &hull), "");
+  ASSERT_EQ(ConvexHull(torus.vertices, &hull).message(), "");
   EXPECT_TRUE(CheckTopology(hull).closed());
   EXPECT_GT(SignedVolume(hull), 1.3 * SignedVolume(torus));
   EXPECT_LT(hull.vertices.size(), torus.vertices.size());
@@ -185,34 +185,38 @@ TEST(mesh, HullOfTheSphereAndTheTorus) {
 
 TEST(mesh, FlatHullsAreRefused) {
   TriMesh hull;
-  const std::string few = ConvexHull({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, &hull);
+  const std::string few =
+      ConvexHull({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, &hull).message();
   EXPECT_NE(few.find("flat"), std::string::npos) << few;
   const TriMesh floor = ReadOrDie("test/open_box.obj");  // not flat
-  EXPECT_EQ(ConvexHull(floor.vertices, &hull), "");
+  EXPECT_EQ(ConvexHull(floor.vertices, &hull).message(), "");
   std::vector<Vec3> square;
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < 5; ++j) square.emplace_back(i, 2.0, j);
   }
-  const std::string flat = ConvexHull(square, &hull);
+  const std::string flat = ConvexHull(square, &hull).message();
   EXPECT_NE(flat.find("flat"), std::string::npos) << flat;
   EXPECT_TRUE(hull.triangles.empty());
   std::vector<Vec3> line = {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(2, 2, 2), Vec3(3, 3, 3)};
-  EXPECT_NE(ConvexHull(line, &hull).find("flat"), std::string::npos);
+  EXPECT_NE(ConvexHull(line, &hull).message().find("flat"), std::string::npos);
 }
 
 TEST(mesh, UnreadableAndEmptyFilesGiveClearErrors) {
   const fs::path dir = fs::temp_directory_path() / "guidesim_mesh_test";
   fs::create_directories(dir);
   TriMesh mesh;
-  const std::string missing = ReadMeshFile((dir / "nothere.obj").string(), Vec3::Ones(), &mesh);
+  const std::string missing =
+      ReadMeshFile((dir / "nothere.obj").string(), Vec3::Ones(), &mesh).message();
   EXPECT_EQ(missing.rfind("cannot be read as a mesh", 0), 0u) << missing;
 
   std::ofstream(dir / "garbage.stl") << "this is not a mesh at all\n";
-  const std::string garbage = ReadMeshFile((dir / "garbage.stl").string(), Vec3::Ones(), &mesh);
+  const std::string garbage =
+      ReadMeshFile((dir / "garbage.stl").string(), Vec3::Ones(), &mesh).message();
   EXPECT_FALSE(garbage.empty());
 
   std::ofstream(dir / "points.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  const std::string points = ReadMeshFile((dir / "points.obj").string(), Vec3::Ones(), &mesh);
+  const std::string points =
+      ReadMeshFile((dir / "points.obj").string(), Vec3::Ones(), &mesh).message();
   EXPECT_TRUE(points == "has no triangles" || points.rfind("cannot be read", 0) == 0) << points;
   EXPECT_TRUE(mesh.triangles.empty());
   std::error_code ec;

@@ -36,9 +36,9 @@ fs::path TempDir(const char* name) {
 TEST(Png, RoundTripIsLossless) {
   const fs::path dir = TempDir("roundtrip");
   const Image a = Pattern(37, 23);
-  ASSERT_EQ(WritePng((dir / "a.png").string(), a), "");
+  ASSERT_EQ(WritePng((dir / "a.png").string(), a).message(), "");
   Image b;
-  ASSERT_EQ(ReadPng((dir / "a.png").string(), &b), "");
+  ASSERT_EQ(ReadPng((dir / "a.png").string(), &b).message(), "");
   EXPECT_EQ(b.width, 37);
   EXPECT_EQ(b.height, 23);
   EXPECT_EQ(a.rgb, b.rgb);
@@ -51,14 +51,14 @@ TEST(Png, RoundTripIsLossless) {
 TEST(Png, EncodingIsDeterministic) {
   const Image a = Pattern(64, 64);
   std::string x, y;
-  ASSERT_EQ(EncodePng(a, &x), "");
-  ASSERT_EQ(EncodePng(a, &y), "");
+  ASSERT_EQ(EncodePng(a, &x).message(), "");
+  ASSERT_EQ(EncodePng(a, &y).message(), "");
   EXPECT_EQ(x, y);
   EXPECT_EQ(x.substr(1, 3), "PNG");
 }
 
 TEST(Png, UnwritableFolderIsAClearErrorAndLeavesNothing) {
-  const std::string e = WritePng("/nonexistent-guidesim-dir/a.png", Pattern(4, 4));
+  const std::string e = WritePng("/nonexistent-guidesim-dir/a.png", Pattern(4, 4)).message();
   EXPECT_NE(e.find("cannot write '/nonexistent-guidesim-dir/a.png'"), std::string::npos) << e;
 }
 
@@ -66,18 +66,20 @@ TEST(Png, ReadingGarbageFails) {
   const fs::path dir = TempDir("garbage");
   std::ofstream(dir / "bad.png") << "not a png at all";
   Image img;
-  EXPECT_NE(ReadPng((dir / "bad.png").string(), &img).find("not a PNG"), std::string::npos);
-  EXPECT_NE(ReadPng((dir / "missing.png").string(), &img).find("cannot read"), std::string::npos);
+  EXPECT_NE(ReadPng((dir / "bad.png").string(), &img).message().find("not a PNG"),
+            std::string::npos);
+  EXPECT_NE(ReadPng((dir / "missing.png").string(), &img).message().find("cannot read"),
+            std::string::npos);
 }
 
 // A truncated PNG (an interrupted writer without atomic rename) is detected on read.
 TEST(Png, TruncatedFileIsDetected) {
   const fs::path dir = TempDir("truncated");
   std::string bytes;
-  ASSERT_EQ(EncodePng(Pattern(64, 64), &bytes), "");
+  ASSERT_EQ(EncodePng(Pattern(64, 64), &bytes).message(), "");
   std::ofstream(dir / "t.png", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
   Image img;
-  EXPECT_NE(ReadPng((dir / "t.png").string(), &img), "");
+  EXPECT_NE(ReadPng((dir / "t.png").string(), &img).message(), "");
 }
 
 // A header claiming a huge image is refused before anything is allocated (it used to throw
@@ -95,7 +97,7 @@ TEST(Png, HugeHeaderIsRefusedBeforeAllocating) {
     const fs::path p = dir / "huge.png";
     test::WriteForgedPng(p, c.w, c.h);
     Image img;
-    const std::string e = ReadPng(p.string(), &img);
+    const std::string e = ReadPng(p.string(), &img).message();
     EXPECT_NE(e.find("cannot read '" + p.string() + "': its header says " + c.message),
               std::string::npos)
         << e;
@@ -104,7 +106,7 @@ TEST(Png, HugeHeaderIsRefusedBeforeAllocating) {
   // At the limit of a side the header passes, and the missing pixel data is the error.
   test::WriteForgedPng(dir / "edge.png", 16384, 16);
   Image img;
-  const std::string e = ReadPng((dir / "edge.png").string(), &img);
+  const std::string e = ReadPng((dir / "edge.png").string(), &img).message();
   EXPECT_NE(e, "");
   EXPECT_EQ(e.find("limit"), std::string::npos) << e;
 }
@@ -114,7 +116,7 @@ TEST(Png, ForgedHeaderWithABadCrcFails) {
   const fs::path dir = TempDir("badcrc");
   test::WriteForgedPng(dir / "bad.png", 64, 64, /*good_crc=*/false);
   Image img;
-  EXPECT_NE(ReadPng((dir / "bad.png").string(), &img).find("CRC"), std::string::npos);
+  EXPECT_NE(ReadPng((dir / "bad.png").string(), &img).message().find("CRC"), std::string::npos);
 }
 
 // Only regular files are read: a FIFO (which would block), a device or a folder are refused
@@ -123,12 +125,14 @@ TEST(Png, OnlyRegularFilesAreRead) {
   const fs::path dir = TempDir("special");
   ASSERT_EQ(::mkfifo((dir / "fifo.png").c_str(), 0644), 0);
   Image img;
-  EXPECT_EQ(ReadPng((dir / "fifo.png").string(), &img),
-            "cannot read '" + (dir / "fifo.png").string() + "': it is not a regular file but a FIFO");
-  EXPECT_EQ(ReadPng("/dev/zero", &img),
+  EXPECT_EQ(
+      ReadPng((dir / "fifo.png").string(), &img).message(),
+      "cannot read '" + (dir / "fifo.png").string() + "': it is not a regular file but a FIFO");
+  EXPECT_EQ(ReadPng("/dev/zero", &img).message(),
             "cannot read '/dev/zero': it is not a regular file but a character device");
-  EXPECT_EQ(ReadPng(dir.string(), &img), "cannot read '" + dir.string() + "': it is a directory");
-  EXPECT_EQ(ReadPng((dir / "missing.png").string(), &img),
+  EXPECT_EQ(ReadPng(dir.string(), &img).message(),
+            "cannot read '" + dir.string() + "': it is a directory");
+  EXPECT_EQ(ReadPng((dir / "missing.png").string(), &img).message(),
             "cannot read '" + (dir / "missing.png").string() + "': no such file");
 }
 

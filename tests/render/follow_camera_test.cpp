@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,29 +64,34 @@ double CentroidX(const Image& image, int channel, double* y_out = nullptr) {
 }
 
 // Renders frames first..last of `model` (frames before `first` advance the camera only when
-// `advance_skipped`); returns the images of first..last.
-std::vector<Image> RenderFrames(const Model& model, int first, int last, bool advance_skipped) {
-  std::string error;
-  auto renderer = Renderer::Create(model, RenderOptions::FromModel(model), &error);
-  EXPECT_NE(renderer, nullptr) << error;
+// `advance_skipped`); returns the images of first..last. The renderer's error, if any, goes
+// to *error (then expected), else the run must succeed.
+std::vector<Image> RenderFrames(const Model& model, int first, int last, bool advance_skipped,
+                                Status* error = nullptr) {
+  std::unique_ptr<Renderer> renderer;
+  const Status created = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  EXPECT_TRUE(created.ok()) << created.message();
   std::vector<Image> images;
   if (!renderer) return images;
   World world(model);
+  Status status;
   const bool ok = RunFrames(
       world, first, last,
-      [&](int, const std::vector<BodyPose>& poses) {
+      [&](const FrameSnapshot& frame) {
         Image image;
-        if (!renderer->Render(poses, &image, &error)) return false;
+        status = renderer->Render(frame, &image);
+        if (!status.ok()) return false;
         images.push_back(std::move(image));
         return true;
       },
-      nullptr,
-      advance_skipped ? std::function<void(int, const std::vector<BodyPose>&)>(
-                            [&](int, const std::vector<BodyPose>& poses) {
-                              renderer->AdvanceCamera(poses);
-                            })
+      advance_skipped ? std::function<void(const FrameSnapshot&)>(
+                            [&](const FrameSnapshot& frame) { renderer->AdvanceCamera(frame); })
                       : nullptr);
-  EXPECT_TRUE(ok) << error;
+  if (error != nullptr) {
+    *error = status;
+  } else {
+    EXPECT_TRUE(ok) << status.message();
+  }
   return images;
 }
 
@@ -168,11 +175,26 @@ TEST(render_follow_camera, PartialRenderMatchesTheFullOne) {
   }
   // The smoothed camera lags behind the ball but still aims at it.
   EXPECT_NEAR(CentroidX(full[10], 0), 0.5 * model.render.width, 0.5);
-  // Without the skipped frames the camera would start at frame 7 where the ball is: the
-  // picture differs (this is what AdvanceCamera is for).
-  const std::vector<Image> wrong = RenderFrames(model, 7, 10, false);
-  ASSERT_EQ(wrong.size(), 4u);
-  EXPECT_NE(full[10].rgb, wrong[3].rgb);
+  // Without the skipped frames the camera would start at frame 7 where the ball is and the
+  // picture would differ (this is what AdvanceCamera is for): the renderer refuses instead.
+  Status error;
+  const std::vector<Image> wrong = RenderFrames(model, 7, 10, false, &error);
+  EXPECT_TRUE(wrong.empty());
+  EXPECT_EQ(error.message(),
+            "the renderer got frame 7 where frame 0 was due: a camera that follows a body with "
+            "smoothing must see every frame from 0, in order (the frames not drawn through "
+            "AdvanceCamera)");
+}
+
+TEST(render_follow_camera, OnlyASmoothedCameraNeedsTheEarlierFrames) {
+  // A rigid follow camera (no smoothing) depends on the frame alone: frame 10 by itself is
+  // frame 10 of the full render.
+  const Model model = LoadOrDie(Scene("{body: ball}"));
+  const std::vector<Image> full = RenderFrames(model, 0, 10, false);
+  const std::vector<Image> alone = RenderFrames(model, 10, 10, false);
+  ASSERT_EQ(full.size(), 11u);
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_EQ(full[10].rgb, alone[0].rgb);
 }
 
 }  // namespace

@@ -23,8 +23,9 @@ using testing::MakeMaterial;
 
 std::shared_ptr<const TriMesh> Asset(const std::string& name, const Vec3& scale = Vec3::Ones()) {
   auto mesh = std::make_shared<TriMesh>();
-  EXPECT_EQ(ReadMeshFile(std::string(GUIDESIM_SOURCE_DIR) + "/assets/" + name, scale, mesh.get()),
-            "");
+  const Status s =
+      ReadMeshFile(std::string(GUIDESIM_SOURCE_DIR) + "/assets/" + name, scale, mesh.get());
+  EXPECT_TRUE(s.ok()) << s.message();
   return mesh;
 }
 
@@ -56,16 +57,17 @@ Model OneBodyScene(const Shape& shape, const Vec3& position, const Quat& rotatio
 }
 
 Image Render(const Model& model, const std::string& name) {
-  std::string error;
-  auto renderer = Renderer::Create(model, RenderOptions::FromModel(model), &error);
-  EXPECT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status created = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  EXPECT_TRUE(created.ok()) << created.message();
   Image image;
   if (renderer) {
-    EXPECT_TRUE(renderer->Render(testing::InitialPoses(model), &image, &error)) << error;
+    const Status s = renderer->Render(testing::InitialSnapshot(model), &image);
+    EXPECT_TRUE(s.ok()) << s.message();
   }
   const std::string dir = std::string(GUIDESIM_BINARY_DIR) + "/render_test_output";
   std::filesystem::create_directories(dir);
-  WritePng(dir + "/mesh_" + name + ".png", image);
+  EXPECT_TRUE(WritePng(dir + "/mesh_" + name + ".png", image).ok());
   return image;
 }
 
@@ -148,10 +150,11 @@ TEST(render_mesh, VisualWithoutGeometryIsAnError) {
   Visual visual;
   visual.mesh.file = "bird.obj";
   model.bodies.back().visual = visual;
-  std::string error;
-  EXPECT_EQ(Renderer::Create(model, RenderOptions::FromModel(model), &error), nullptr);
-  EXPECT_NE(error.find("body 'thing': visual mesh 'bird.obj' has no triangles"), std::string::npos)
-      << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status s = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  EXPECT_EQ(renderer, nullptr);
+  EXPECT_EQ(s.message(),
+            "body 'thing': visual mesh 'bird.obj' has no triangles (its file was not loaded)");
 }
 
 }  // namespace

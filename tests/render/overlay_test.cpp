@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -122,13 +123,14 @@ RenderOptions Options(const Model& model, const std::vector<Overlay>& overlays) 
 
 // Renders one frame; `overlay` null means SetOverlay is never called.
 Image RenderWith(const Model& model, const RenderOptions& options, const OverlayData* overlay) {
-  std::string error;
-  auto renderer = Renderer::Create(model, options, &error);
-  EXPECT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status created = Renderer::Create(model, options, &renderer);
+  EXPECT_TRUE(created.ok()) << created.message();
   Image image;
   if (!renderer) return image;
   if (overlay != nullptr) renderer->SetOverlay(*overlay);
-  EXPECT_TRUE(renderer->Render(testing::InitialPoses(model), &image, &error)) << error;
+  const Status s = renderer->Render(testing::InitialSnapshot(model), &image);
+  EXPECT_TRUE(s.ok()) << s.message();
   return image;
 }
 
@@ -310,15 +312,14 @@ TEST(render_overlay, EmptyOverlaysLeaveTheImageBitIdentical) {
   degenerate.forces = {{Vec3(0, 1, 0), Vec3(0, 0, 0)}};
   EXPECT_EQ(RenderWith(model, Options(model, kAllOverlays), &degenerate).rgb, plain.rgb);
   // Set, then cleared: back to the plain image.
-  std::string error;
-  auto renderer = Renderer::Create(model, Options(model, kAllOverlays), &error);
-  ASSERT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  ASSERT_TRUE(Renderer::Create(model, Options(model, kAllOverlays), &renderer).ok());
   Image image;
   renderer->SetOverlay(data);
-  ASSERT_TRUE(renderer->Render(testing::InitialPoses(model), &image, &error)) << error;
+  ASSERT_TRUE(renderer->Render(testing::InitialSnapshot(model), &image).ok());
   EXPECT_NE(image.rgb, plain.rgb);
   renderer->SetOverlay(empty);
-  ASSERT_TRUE(renderer->Render(testing::InitialPoses(model), &image, &error)) << error;
+  ASSERT_TRUE(renderer->Render(testing::InitialSnapshot(model), &image).ok());
   EXPECT_EQ(image.rgb, plain.rgb);
 }
 
@@ -326,16 +327,15 @@ TEST(render_overlay, SameOverlayGivesIdenticalBytes) {
   const Model model = OverlayScene(320, 180, /*ground=*/true);
   const OverlayData data = EveryKind();
   const RenderOptions options = Options(model, kAllOverlays);
-  std::string error;
-  auto renderer = Renderer::Create(model, options, &error);
-  ASSERT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  ASSERT_TRUE(Renderer::Create(model, options, &renderer).ok());
   Image a, b;
   renderer->SetOverlay(data);
-  ASSERT_TRUE(renderer->Render(testing::InitialPoses(model), &a, &error)) << error;
-  ASSERT_TRUE(renderer->Render(testing::InitialPoses(model), &b, &error)) << error;
+  ASSERT_TRUE(renderer->Render(testing::InitialSnapshot(model), &a).ok());
+  ASSERT_TRUE(renderer->Render(testing::InitialSnapshot(model), &b).ok());
   EXPECT_EQ(a.rgb, b.rgb);
   renderer->SetOverlay(data);  // uploaded again
-  ASSERT_TRUE(renderer->Render(testing::InitialPoses(model), &b, &error)) << error;
+  ASSERT_TRUE(renderer->Render(testing::InitialSnapshot(model), &b).ok());
   EXPECT_EQ(a.rgb, b.rgb);
   EXPECT_EQ(RenderWith(model, options, &data).rgb, a.rgb);  // a fresh renderer
 }

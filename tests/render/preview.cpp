@@ -1,6 +1,7 @@
 // render_preview OUT_DIR: writes 1280x720 (and 160x90) renders of the test scenes as PNGs,
 // to look at by eye. Not a test.
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "io/png.h"
@@ -10,16 +11,13 @@
 using namespace guidesim;
 
 static bool RenderTo(const Model& model, const std::string& path) {
-  std::string error;
-  auto renderer = Renderer::Create(model, RenderOptions::FromModel(model), &error);
+  std::unique_ptr<Renderer> renderer;
   Image image;
-  if (!renderer || !renderer->Render(testing::InitialPoses(model), &image, &error)) {
-    std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
-    return false;
-  }
-  error = WritePng(path, image);
-  if (!error.empty()) {
-    std::fprintf(stderr, "%s: %s\n", path.c_str(), error.c_str());
+  Status s = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  if (s.ok()) s = renderer->Render(testing::InitialSnapshot(model), &image);
+  if (s.ok()) s = WritePng(path, image);
+  if (!s.ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message().c_str());
     return false;
   }
   std::printf("wrote %s\n", path.c_str());

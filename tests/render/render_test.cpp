@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "image_compare.h"
@@ -30,12 +31,13 @@ using testing::MakeMaterial;
 
 Image RenderOrDie(const Model& model, const RenderOptions& options,
                   const std::vector<BodyPose>& poses) {
-  std::string error;
-  auto renderer = Renderer::Create(model, options, &error);
-  EXPECT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status created = Renderer::Create(model, options, &renderer);
+  EXPECT_TRUE(created.ok()) << created.message();
   Image image;
   if (renderer) {
-    EXPECT_TRUE(renderer->Render(poses, &image, &error)) << error;
+    const Status s = renderer->Render(testing::Snapshot(poses), &image);
+    EXPECT_TRUE(s.ok()) << s.message();
   }
   return image;
 }
@@ -110,17 +112,19 @@ TEST(render, GoldenBasic160x90) {
       std::string(GUIDESIM_SOURCE_DIR) + "/tests/golden/render/basic_160x90.png";
   const char* update = std::getenv("GUIDESIM_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
-    ASSERT_EQ(WritePng(golden_path, image), "");
+    ASSERT_TRUE(WritePng(golden_path, image).ok());
     GTEST_SKIP() << "wrote the golden image " << golden_path;
   }
   ASSERT_TRUE(std::filesystem::exists(golden_path))
       << "golden image " << golden_path
       << " is missing: run this test with GUIDESIM_UPDATE_GOLDEN=1 to create it";
   Image golden;
-  ASSERT_EQ(ReadPng(golden_path, &golden), "");
+  ASSERT_TRUE(ReadPng(golden_path, &golden).ok());
   const testing::ImageDiff diff = testing::CompareImages(image, golden, 8);
   const std::string actual_path = OutputPath("basic_160x90.actual.png");
-  if (diff.max_channel_diff > 0) WritePng(actual_path, image);
+  if (diff.max_channel_diff > 0) {
+    EXPECT_TRUE(WritePng(actual_path, image).ok());
+  }
   ASSERT_TRUE(diff.same_size) << diff.ToString();
   EXPECT_LE(diff.max_channel_diff, 64) << diff.ToString() << "; actual: " << actual_path;
   EXPECT_LT(diff.fraction_over, 0.005) << diff.ToString() << "; actual: " << actual_path;
@@ -176,12 +180,13 @@ TEST(render, FollowCameraAimsAtTheBodyEveryFrame) {
   Model model = SingleSphereScene(Vec3(-2, 0.5, 1), 0.3);
   model.camera.follow = "ball";
   model.camera.follow_index = 0;
-  std::string error;
-  auto renderer = Renderer::Create(model, RenderOptions::FromModel(model), &error);
-  ASSERT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status created = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  ASSERT_TRUE(created.ok()) << created.message();
   for (const Vec3& where : {Vec3(-2, 0.5, 1), Vec3(2.5, 3, -1)}) {
     Image image;
-    ASSERT_TRUE(renderer->Render({{where, Quat::Identity(), true}}, &image, &error)) << error;
+    const Status s = renderer->Render(testing::Snapshot({{where, Quat::Identity(), true}}), &image);
+    ASSERT_TRUE(s.ok()) << s.message();
     const Rgb c = At(image, 160, 90);
     EXPECT_GT(c.r, c.g + 60) << "body at " << where.transpose() << " not at the centre";
     EXPECT_TRUE(Near(At(image, 10, 10), model.render.background_top, 1));
@@ -278,16 +283,16 @@ TEST(render, PointLightFallsOffWithDistance) {
 
 TEST(render, SamePosesGiveBitIdenticalImages) {
   const Model model = testing::BasicScene(160, 90);
-  std::string error;
-  auto renderer = Renderer::Create(model, RenderOptions::FromModel(model), &error);
-  ASSERT_NE(renderer, nullptr) << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status created = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  ASSERT_TRUE(created.ok()) << created.message();
   std::vector<BodyPose> poses = testing::InitialPoses(model);
   Image first, moved, again;
-  ASSERT_TRUE(renderer->Render(poses, &first, &error)) << error;
+  ASSERT_TRUE(renderer->Render(testing::Snapshot(poses), &first).ok());
   std::vector<BodyPose> other = poses;
   other[1].position += Vec3(0.3, 0.5, 0);
-  ASSERT_TRUE(renderer->Render(other, &moved, &error)) << error;
-  ASSERT_TRUE(renderer->Render(poses, &again, &error)) << error;
+  ASSERT_TRUE(renderer->Render(testing::Snapshot(other), &moved).ok());
+  ASSERT_TRUE(renderer->Render(testing::Snapshot(poses), &again).ok());
   EXPECT_EQ(first.rgb, again.rgb);
   EXPECT_NE(first.rgb, moved.rgb);
   // And a second renderer of the same scene agrees too.
@@ -309,9 +314,9 @@ TEST(render, PngRoundTripKeepsTheBytes) {
   const Model model = testing::BasicScene(200, 100);
   const Image image = RenderOrDie(model);
   const std::string path = OutputPath("roundtrip_200x100.png");
-  ASSERT_EQ(WritePng(path, image), "");
+  ASSERT_TRUE(WritePng(path, image).ok());
   Image back;
-  ASSERT_EQ(ReadPng(path, &back), "");
+  ASSERT_TRUE(ReadPng(path, &back).ok());
   EXPECT_EQ(back.width, 200);
   EXPECT_EQ(back.height, 100);
   EXPECT_EQ(back.rgb, image.rgb);
@@ -379,26 +384,29 @@ TEST(render, RejectsMeshShapesWithoutGeometry) {
   mesh.kind = ShapeKind::kMesh;
   mesh.mesh.file = "bunny.obj";
   AddBody(&model, "bunny", mesh, Vec3::Zero(), 0);
-  std::string error;
-  EXPECT_EQ(Renderer::Create(model, RenderOptions::FromModel(model), &error), nullptr);
-  EXPECT_NE(error.find("bunny"), std::string::npos) << error;
-  EXPECT_NE(error.find("mesh 'bunny.obj' has no triangles"), std::string::npos) << error;
+  std::unique_ptr<Renderer> renderer;
+  const Status s = Renderer::Create(model, RenderOptions::FromModel(model), &renderer);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(renderer, nullptr);
+  EXPECT_EQ(s.message(),
+            "body 'bunny': mesh 'bunny.obj' has no triangles (its file was not loaded)");
 }
 
 TEST(render, RejectsBadOptionsAndPoseCounts) {
   const Model model = SingleSphereScene(Vec3::Zero(), 1);
   RenderOptions options = RenderOptions::FromModel(model);
   options.samples = 3;
-  std::string error;
-  EXPECT_EQ(Renderer::Create(model, options, &error), nullptr);
-  EXPECT_NE(error.find("samples"), std::string::npos) << error;
+  std::unique_ptr<Renderer> renderer;
+  Status s = Renderer::Create(model, options, &renderer);
+  EXPECT_EQ(s.message(), "render samples must be 1, 2 or 4, not 3");
+  EXPECT_EQ(renderer, nullptr);
   options.samples = 1;
-  auto renderer = Renderer::Create(model, options, &error);
-  ASSERT_NE(renderer, nullptr) << error;
+  s = Renderer::Create(model, options, &renderer);
+  ASSERT_TRUE(s.ok()) << s.message();
   Image image;
-  error.clear();
-  EXPECT_FALSE(renderer->Render({}, &image, &error));
-  EXPECT_NE(error.find("poses"), std::string::npos) << error;
+  s = renderer->Render(testing::Snapshot({}), &image);
+  EXPECT_EQ(s.message(), "the renderer got 0 poses for 1 bodies");
+  EXPECT_EQ(image.width, 0) << "a failed Render leaves the image alone";
 }
 
 }  // namespace

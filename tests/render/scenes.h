@@ -3,11 +3,14 @@
 // They build Models directly (no YAML loader).
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/renderer.h"
 #include "scene/model.h"
+#include "snapshot/snapshot.h"
 
 namespace guidesim::testing {
 
@@ -120,6 +123,17 @@ inline std::vector<BodyPose> InitialPoses(const Model& model) {
   for (const Body& body : model.bodies) poses.push_back({body.position, body.rotation, true});
   return poses;
 }
+
+// A snapshot of frame `frame` with the bodies at `poses` (no overlay marks, no meshes).
+inline FrameSnapshot Snapshot(std::vector<BodyPose> poses, std::int64_t frame = 0) {
+  FrameSnapshot snapshot;
+  snapshot.frame = frame;
+  snapshot.poses = std::move(poses);
+  return snapshot;
+}
+
+// The snapshot of frame 0 with the bodies at their initial poses.
+inline FrameSnapshot InitialSnapshot(const Model& model) { return Snapshot(InitialPoses(model)); }
 
 // A sphere, a box, a capsule and a cylinder (plus a small compound) over a checker plane,
 // default lights.

@@ -25,7 +25,7 @@ TEST(guard, NonFiniteBodyStopsTheWorld) {
   m.bodies.push_back(bad);
   World w(m);
   int observed = 0;
-  w.Step([&](const State&, const State&) { ++observed; });
+  w.Step([&](const std::vector<BodyState>&, double, const State&) { ++observed; });
   ASSERT_TRUE(w.failed());
   EXPECT_EQ(w.failure(), "body 'ball' became non-finite at t = 0 s");  // checked before the step
   EXPECT_EQ(observed, 0);
@@ -41,7 +41,8 @@ TEST(guard, RunawaySpeedStopsTheWorldAtTheRightTime) {
   m.bodies.push_back(SphereBody("rock", 0.1, Vec3(0, 0, 0)));
   World w(m);
   int frames = 0;
-  const bool ok = RunFrames(w, 0, m.FrameCount() - 1, [&](int, const std::vector<BodyPose>& p) {
+  const bool ok = RunFrames(w, 0, m.FrameCount() - 1, [&](const FrameSnapshot& f) {
+    const std::vector<BodyPose>& p = f.poses;
     EXPECT_TRUE(p[0].position.allFinite());
     EXPECT_LT(std::abs(p[0].position.y()), 0.5 * 1e4 * 100.0 * 100.0 * 1.001);
     ++frames;
@@ -103,7 +104,7 @@ TEST(guard, CollisionDetectionTakesANonFinitePose) {
   poses[1].position = Vec3(0.15, 0, 0);
   poses[2].position = Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0);
   std::vector<Contact> contacts;
-  EXPECT_EQ(collision.FindContacts(poses, ContactQuery{}, &contacts), "");
+  EXPECT_TRUE(collision.FindContacts(poses, ContactQuery{}, &contacts).ok());
   ASSERT_FALSE(contacts.empty());  // a and b still touch
   EXPECT_EQ(contacts[0].body_a, 0);
   EXPECT_EQ(contacts[0].body_b, 1);

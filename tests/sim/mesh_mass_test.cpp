@@ -13,9 +13,9 @@ namespace {
 
 TriMesh Asset(const std::string& name) {
   TriMesh mesh;
-  EXPECT_EQ(ReadMeshFile(std::string(GUIDESIM_SOURCE_DIR) + "/assets/" + name, Vec3::Ones(),
-                         &mesh),
-            "");
+  const Status s =
+      ReadMeshFile(std::string(GUIDESIM_SOURCE_DIR) + "/assets/" + name, Vec3::Ones(), &mesh);
+  EXPECT_TRUE(s.ok()) << s.message();
   return mesh;
 }
 
@@ -112,7 +112,7 @@ TEST(mesh_mass, HullShapeWeighsAsItsHull) {
   // A torus with collision: hull behaves, and weighs, as its convex hull.
   auto torus = std::make_shared<TriMesh>(Asset("torus.ply"));
   auto hull = std::make_shared<TriMesh>();
-  ASSERT_EQ(ConvexHull(torus->vertices, hull.get()), "");
+  ASSERT_TRUE(ConvexHull(torus->vertices, hull.get()).ok());
   Shape s;
   s.kind = ShapeKind::kMesh;
   s.mesh.triangles = torus;
@@ -147,7 +147,7 @@ namespace {
 TEST(mesh_mass, HullOfTheCubeMeshEqualsTheBoxShape) {
   const TriMesh cube = Asset("cube.obj");
   TriMesh hull;
-  ASSERT_EQ(ConvexHull(cube.vertices, &hull), "");
+  ASSERT_TRUE(ConvexHull(cube.vertices, &hull).ok());
   const MassProperties h = MeshMassProperties(hull, 500);
   const MassProperties box = ShapeMassProperties(BoxShape(Vec3::Ones()), 500);
   EXPECT_NEAR(h.mass, box.mass, 1e-9);

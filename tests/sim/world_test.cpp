@@ -133,7 +133,9 @@ TEST(Frames, FrameTimesAndInterpolation) {
   World world(m);
   std::vector<int> seen;
   const double h = 0.002, y0 = 10;
-  RunFrames(world, 0, 30, [&](int i, const std::vector<BodyPose>& poses) {
+  RunFrames(world, 0, 30, [&](const FrameSnapshot& f) {
+    const int i = static_cast<int>(f.frame);
+    const std::vector<BodyPose>& poses = f.poses;
     seen.push_back(i);
     const double t = i / 30.0;
     // Discrete trajectory: y(kh) = y0 - g h^2 k (k+1) / 2; linear between substeps.
@@ -154,14 +156,14 @@ TEST(Frames, FrameRangeStillSimulatesFromZero) {
   Model m = BallModel(0.02, 10);
   World a(m), b(m);
   std::vector<BodyPose> last_a, last_b;
-  RunFrames(a, 0, 20, [&](int i, const std::vector<BodyPose>& p) {
-    if (i == 20) last_a = p;
+  RunFrames(a, 0, 20, [&](const FrameSnapshot& f) {
+    if (f.frame == 20) last_a = f.poses;
     return true;
   });
   int count = 0;
-  RunFrames(b, 15, 20, [&](int i, const std::vector<BodyPose>& p) {
+  RunFrames(b, 15, 20, [&](const FrameSnapshot& f) {
     ++count;
-    if (i == 20) last_b = p;
+    if (f.frame == 20) last_b = f.poses;
     return true;
   });
   EXPECT_EQ(count, 6);

@@ -1,26 +1,10 @@
-#include "app/manifest.h"
+#include "shot/manifest.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 
 namespace guidesim {
-
-std::uint64_t Fnv1a64(const void* data, size_t size, std::uint64_t seed) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  std::uint64_t h = seed;
-  for (size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string HashHex(std::uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 std::uint64_t HashPoses(const std::vector<BodyPose>& poses) {
   std::uint64_t h = Fnv1a64(nullptr, 0);
@@ -53,15 +37,14 @@ std::string Manifest::ToJson() const {
   return j.dump(1) + "\n";
 }
 
-bool Manifest::FromJson(const std::string& text, Manifest* out, std::string* error) {
+Status Manifest::FromJson(const std::string& text, Manifest* out) {
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   auto strip = [](const std::string& s) {
     return s.rfind("fnv1a64:", 0) == 0 ? s.substr(8) : s;
   };
   try {
     if (!j.is_object() || !j.contains("guidesim") || !j.contains("frames")) {
-      *error = "not a guidesim manifest";
-      return false;
+      return Status::Error("not a guidesim manifest");
     }
     out->version = j.at("guidesim").get<std::string>();
     out->scene_hash = strip(j.at("scene_hash").get<std::string>());
@@ -75,10 +58,9 @@ bool Manifest::FromJson(const std::string& text, Manifest* out, std::string* err
       out->frames[name] = strip(v.at("state_hash").get<std::string>());
     }
   } catch (const nlohmann::json::exception& e) {
-    *error = std::string("malformed manifest: ") + e.what();
-    return false;
+    return Status::Error(std::string("malformed manifest: ") + e.what());
   }
-  return true;
+  return OkStatus();
 }
 
 }  // namespace guidesim

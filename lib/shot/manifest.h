@@ -8,13 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "core/hash.h"
+#include "core/status.h"
 #include "math/pose.h"
 
 namespace guidesim {
 
-// FNV-1a, 64 bits: stable across runs and machines (not cryptographic).
-std::uint64_t Fnv1a64(const void* data, size_t size, std::uint64_t seed = 14695981039346656037ull);
-std::string HashHex(std::uint64_t h);
+// An output folder's manifest.json is read only up to this size (one entry is about 70
+// bytes: room for the most frames a scene may have, limits::kMaxFrames = 1,000,000).
+inline constexpr std::uint64_t kMaxManifestBytes = std::uint64_t{128} << 20;  // 128 MiB
+
 // The hash of the poses a frame shows (positions, orientations, visibility).
 std::uint64_t HashPoses(const std::vector<BodyPose>& poses);
 
@@ -29,8 +32,8 @@ struct Manifest {
   // The same scene, version and picture settings (frames may differ).
   bool SameShot(const Manifest& other) const;
   std::string ToJson() const;
-  // Parses `text`; false (and *error) when it is not a guidesim manifest.
-  static bool FromJson(const std::string& text, Manifest* out, std::string* error);
+  // Parses `text`; an error when it is not a guidesim manifest.
+  static Status FromJson(const std::string& text, Manifest* out);
 };
 
 }  // namespace guidesim

@@ -1,0 +1,572 @@
+#include "shot/shot.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "core/atomic_file.h"
+#include "core/bytes.h"
+#include "core/hash.h"
+#include "core/progress.h"
+#include "core/regular_file.h"
+#include "io/frame_writer.h"
+#include "io/png.h"
+#include "io/video.h"
+#include "render/overlay_builder.h"
+#include "shot/manifest.h"
+#include "sim/frames.h"
+#include "sim/state_io.h"
+#include "sim/telemetry.h"
+#include "sim/world.h"
+#include "guidesim/version.h"
+
+namespace guidesim {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// The scene file has been loaded already; this only bounds the read for its hash, should it
+// have grown since.
+constexpr std::uint64_t kMaxSceneBytesToHash = std::uint64_t{256} << 20;  // 256 MiB
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::int64_t NanosecondsSince(Clock::time_point t0) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+}
+
+ShotResult Fail(ShotExit exit, std::string error) {
+  ShotResult r;
+  r.exit = exit;
+  r.error = std::move(error);
+  return r;
+}
+
+// The checkpoint payload: the World's State, then the FrameSampler's (sizes first).
+std::string EncodeCheckpoint(const State& state, const SamplerState& sampler) {
+  std::string a, b;
+  EncodeState(state, &a);
+  EncodeSamplerState(sampler, &b);
+  std::string out;
+  ByteWriter w(&out);
+  w.String(a);
+  w.String(b);
+  return out;
+}
+
+Status DecodeCheckpoint(const std::string& payload, const Model& model, State* state,
+                        SamplerState* sampler) {
+  ByteReader r(payload);
+  const std::string a = r.String(payload.size()), b = r.String(payload.size());
+  if (!r.ok() || !r.AtEnd()) return Status::Error("checkpoint is damaged");
+  if (Status s = DecodeState(a, model, state); !s.ok()) return s;
+  return DecodeSamplerState(b, model, sampler);
+}
+
+// Where the frames of a render come from: a simulation from t = 0, or a cache (its frames,
+// then a simulation from its last checkpoint for the frames it does not hold).
+class FrameSource {
+ public:
+  FrameSource(const Model& model, StepProfile* profile) : model_(model), profile_(profile) {}
+
+  Status OpenCache(const std::string& path, const CacheIdentity& identity, std::int64_t last,
+                   std::string* note) {
+    CacheReader reader;
+    if (Status s = CacheReader::Open(path, identity, &reader); !s.ok()) return s;
+    cache_.emplace(std::move(reader));
+    cached_ = std::min<std::int64_t>(cache_->frames(), last + 1);
+    if (cached_ <= last) {
+      // The cache stops before the last frame wanted: simulate from its last checkpoint.
+      std::optional<CacheCheckpoint> cp;
+      if (Status s = cache_->CheckpointAtOrBefore(cache_->frames(), &cp); !s.ok()) return s;
+      State state;
+      SamplerState sampler;
+      if (cp) {
+        if (Status s = DecodeCheckpoint(cp->payload, model_, &state, &sampler); !s.ok()) {
+          return s.Prefixed("cache '" + path + "': ");
+        }
+        world_.emplace(model_, std::move(state));
+        sampler_.emplace(*world_, std::move(sampler));
+        cached_ = cp->next_frame;
+      } else {
+        world_.emplace(model_);
+        sampler_.emplace(*world_);
+        cached_ = 0;
+      }
+      *note = cache_->note() + ": frames " + std::to_string(cached_) +
+              " to " + std::to_string(last) + " are simulated" +
+              (cp ? " from its checkpoint at frame " + std::to_string(cached_) : " from t = 0");
+    }
+    return OkStatus();
+  }
+
+  void StartSimulation() {
+    world_.emplace(model_);
+    sampler_.emplace(*world_);
+  }
+
+  // Calls on_frame for frames 0..last in order.
+  Status Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,
+             bool* stopped) {
+    *stopped = false;
+    FrameSnapshot snapshot;
+    for (std::int64_t i = 0; i < cached_ && i <= last; ++i) {
+      const auto t0 = Clock::now();
+      if (Status s = cache_->ReadFrame(i, &snapshot); !s.ok()) return s;
+      if (profile_) profile_->Add(Phase::kSnapshot, NanosecondsSince(t0));
+      if (!on_frame(snapshot)) {
+        *stopped = true;
+        return OkStatus();
+      }
+    }
+    if (!sampler_ || cached_ > last) return OkStatus();
+    world_->SetProfile(profile_);
+    sampler_->SetProfile(profile_);
+    if (!sampler_->Run(last, on_frame)) {
+      if (world_->failed()) return Status::Error(world_->failure());
+      *stopped = true;
+    }
+    return OkStatus();
+  }
+
+ private:
+  const Model& model_;
+  StepProfile* profile_;
+  std::optional<CacheReader> cache_;
+  std::int64_t cached_ = 0;  // frames 0..cached_-1 come from the cache
+  std::optional<World> world_;
+  std::optional<FrameSampler> sampler_;
+};
+
+}  // namespace
+
+std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model) {
+  std::uint64_t h = Fnv1a64(scene_bytes.data(), scene_bytes.size());
+  // Mesh geometry, as loaded (the files may change while the scene does not).
+  auto add_mesh = [&](const Shape& shape, auto& self) -> void {
+    if (shape.kind == ShapeKind::kMesh && shape.mesh.triangles) {
+      for (const Vec3& v : shape.mesh.triangles->vertices) h = Fnv1a64(v.data(), 3 * sizeof(double), h);
+      for (const auto& t : shape.mesh.triangles->triangles) h = Fnv1a64(t.data(), 3 * sizeof(int), h);
+    }
+    for (const ShapeChild& c : shape.children) self(c.shape, self);
+  };
+  for (const Body& b : model.bodies) add_mesh(b.shape, add_mesh);
+  return h;
+}
+
+CacheIdentity ShotCacheIdentity(const std::string& build_id, std::uint64_t scene_hash,
+                                const Model& model) {
+  CacheIdentity id;
+  id.build_id = build_id;
+  id.scene_hash = scene_hash;
+  id.fps = model.fps;
+  id.frame_count = model.FrameCount();
+  id.body_count = static_cast<std::int64_t>(model.bodies.size());
+  return id;
+}
+
+Status DefaultOutputFolder(const std::string& name, fs::path* dir) {
+  // Defence in depth (the scene reader checks names too): out/NAME must be a folder inside
+  // out/, so NAME is one plain path component.
+  bool plain = !name.empty() && name != "." && name != "..";
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\' || u < 0x20 || u == 0x7f) plain = false;
+  }
+  if (!plain) {
+    return Status::Error(
+        "the scene's name '" + name +
+        "' cannot be a folder under out/ (it must be one path component: no '/', '\\' or "
+        "control characters, not '.' or '..'): choose the output folder with -o");
+  }
+  *dir = fs::path("out") / name;
+  return OkStatus();
+}
+
+ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
+  const RenderOptions& options = o.render;
+  const std::int64_t first = o.first;
+  const std::int64_t last = o.last < 0 ? m.FrameCount() - 1 : o.last;
+
+  // The output folder must exist and be writable before any work is done; with no_frames
+  // nothing goes into it, and it is not made.
+  fs::path dir(o.output);
+  if (o.output.empty()) {
+    if (Status s = DefaultOutputFolder(m.name, &dir); !s.ok()) return Fail(ShotExit::kUsage, s.message());
+  }
+  if (!o.video.empty()) {
+    if (Status s = VideoWriter::CheckFolder(o.video); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
+  const std::uint64_t scene_hash_bytes_limit = kMaxSceneBytesToHash;
+  std::string scene_bytes;
+  if (Status s = ReadRegularFile(o.scene_path, scene_hash_bytes_limit, &scene_bytes); !s.ok()) {
+    return Fail(ShotExit::kFailure, "cannot read '" + o.scene_path + "': " + s.message());
+  }
+  // The frames' source, checked before anything is written.
+  FrameSource source(m, o.profile);
+  std::string source_note;
+  if (!o.cache.empty()) {
+    const CacheIdentity identity =
+        ShotCacheIdentity(o.build_id, ShotSceneHash(scene_bytes, m), m);
+    if (Status s = source.OpenCache(o.cache, identity, last, &source_note); !s.ok()) {
+      return Fail(ShotExit::kFailure, s.message());
+    }
+  } else {
+    source.StartSimulation();
+  }
+
+  const bool frames_to_folder = !o.no_frames;
+  FolderLock lock;  // one render at a time in a folder
+  fs::path made;    // the topmost folder this run creates (empty: dir existed)
+  if (frames_to_folder) {
+    std::error_code ec;
+    for (fs::path p = dir; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
+      made = p;
+      if (p == p.parent_path()) break;
+    }
+    fs::create_directories(dir, ec);
+    if (ec) {
+      return Fail(ShotExit::kFailure,
+                  "cannot create output folder '" + dir.string() + "': " + ec.message());
+    }
+    AtomicFile probe((dir / ".guidesim-write-test").string());
+    if (Status s = probe.Open(); !s.ok()) {
+      return Fail(ShotExit::kFailure,
+                  "output folder '" + dir.string() + "' is not writable: " + s.message());
+    }
+    if (Status s = lock.Acquire(dir.string()); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
+  // Nothing was written: remove the folders this run made.
+  auto remove_if_made = [&]() {
+    if (made.empty()) return;
+    lock.Release(/*remove_file=*/true);
+    for (fs::path p = dir;; p = p.parent_path()) {
+      std::error_code ec;
+      fs::remove(p, ec);  // only if empty
+      if (p == made || p.empty() || p == p.parent_path()) break;
+    }
+  };
+  auto fail_clean = [&](ShotExit exit, std::string error) {
+    remove_if_made();
+    return Fail(exit, std::move(error));
+  };
+
+  // The folder's manifest: what shot its frames belong to.
+  Manifest manifest;
+  manifest.version = kVersion;
+  manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
+  manifest.fps = m.fps;
+  manifest.width = options.width;
+  manifest.height = options.height;
+  manifest.samples = options.samples;
+  manifest.frame_count = m.FrameCount();
+  const fs::path manifest_path = dir / "manifest.json";
+  std::map<std::string, std::string> existing;  // frames kept by --resume
+  if (std::error_code ec; frames_to_folder && fs::exists(fs::status(manifest_path, ec))) {
+    std::string text;
+    Status read = ReadRegularFile(manifest_path.string(), kMaxManifestBytes, &text);
+    if (!read.ok()) read = read.Prefixed("cannot read '" + manifest_path.string() + "': ");
+    if (!fs::is_regular_file(fs::status(manifest_path, ec))) {
+      // A folder, FIFO or device: neither readable nor replaceable (read without blocking).
+      return Fail(ShotExit::kFailure, read.message() + ": remove it, or choose another -o");
+    }
+    Manifest old;
+    Status parsed = read.ok() ? Manifest::FromJson(text, &old) : read;
+    if ((!parsed.ok() || !old.SameShot(manifest)) && !o.force) {
+      return Fail(ShotExit::kFailure,
+                  "output folder '" + dir.string() +
+                      "' holds frames of another shot (different scene, guidesim version, fps, "
+                      "size or samples" +
+                      (parsed.ok() ? "" : "; " + parsed.message()) +
+                      "): use --force to overwrite it, or choose another -o");
+    }
+    if (parsed.ok() && old.SameShot(manifest) && o.resume && o.video.empty()) {
+      existing = old.frames;
+    }
+  }
+  auto write_manifest = [&]() {
+    return WriteFileAtomically(manifest_path.string(), manifest.ToJson());
+  };
+
+  VideoWriter video;
+  if (!o.video.empty()) {
+    if (Status s = video.Open(o.video, options.width, options.height, m.fps); !s.ok()) {
+      return fail_clean(ShotExit::kFailure, s.message());
+    }
+  }
+  std::unique_ptr<Renderer> renderer;
+  if (Status s = Renderer::Create(m, options, &renderer); !s.ok()) {
+    return fail_clean(ShotExit::kFailure, s.message());
+  }
+  OverlayBuilder overlay(m);
+  OverlayData marks;
+  Image image;
+  ShotResult result;
+  result.dir = dir;
+  result.first = first;
+  result.last = last;
+  Progress progress(static_cast<long>(last - first + 1), "frames", o.progress);
+  const auto t0 = Clock::now();
+  // Simulation and rendering here; encoding and writing on the writer's threads, overlapping.
+  FrameWriter writer(o.encode_threads);
+  // The manifest lists only frames whole on disk: those the writer has finished.
+  std::map<std::string, std::string> submitted;  // file name -> state hash, being written
+  auto collect_written = [&]() {
+    for (const std::string& path : writer.TakeWritten()) {
+      const std::string name = fs::path(path).filename().string();
+      if (auto it = submitted.find(name); it != submitted.end()) {
+        manifest.frames[name] = it->second;
+        submitted.erase(it);
+      }
+    }
+  };
+  auto stop_signal = [&]() { return o.stop ? o.stop() : 0; };
+  Status frame_status;
+  bool stopped = false;
+  const Status source_status = source.Run(last, [&](const FrameSnapshot& f) {
+    if (f.frame < first) {
+      // Frames before --frames A: the camera still moves and the trails still grow.
+      renderer->AdvanceCamera(f);
+      if (!options.overlays.empty()) frame_status = overlay.Advance(f);
+      return frame_status.ok();
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(f.frame));
+    const std::string state_hash = HashHex(HashPoses(f.poses));
+    if (!options.overlays.empty()) {
+      frame_status = overlay.Frame(f, &marks);
+      if (!frame_status.ok()) return false;
+    }
+    if (auto it = existing.find(name); it != existing.end() && it->second == state_hash) {
+      Image old;  // --resume: the file must be a valid PNG of the right size
+      if (ReadPng((dir / name).string(), &old).ok() && old.width == options.width &&
+          old.height == options.height) {
+        manifest.frames[name] = state_hash;
+        renderer->AdvanceCamera(f);  // a smoothed follow camera sees every frame
+        ++result.kept;
+        progress.Update(result.written + result.kept);
+        return stop_signal() == 0;
+      }
+    }
+    if (!options.overlays.empty()) renderer->SetOverlay(marks);
+    {
+      PhaseTimer timer(o.profile, Phase::kRender);
+      frame_status = renderer->Render(f, &image);
+    }
+    if (!frame_status.ok()) return false;
+    if (!o.video.empty()) {
+      PhaseTimer timer(o.profile, Phase::kWrite);
+      frame_status = video.Write(image);
+      if (!frame_status.ok()) return false;
+    }
+    // Moved, not copied: the renderer makes a new buffer for the next frame.
+    if (frames_to_folder) {
+      submitted[name] = state_hash;
+      if (!writer.Submit((dir / name).string(), std::move(image))) return false;
+    }
+    ++result.written;
+    if (o.profile) ++o.profile->frames;
+    progress.Update(result.written + result.kept);
+    if (frames_to_folder && result.written % 25 == 0) {
+      collect_written();
+      frame_status = write_manifest();
+      if (!frame_status.ok()) return false;
+    }
+    return stop_signal() == 0;  // Ctrl-C or SIGTERM: stop after this frame
+  }, &stopped);
+  const int signal = stop_signal();
+  const bool interrupted = signal != 0;
+  // Errors: of the frames (rendering, the video, a PNG), then of the manifest.
+  Status frame_error = writer.Finish();
+  if (o.profile) {
+    o.profile->Add(Phase::kEncode, writer.encode_nanoseconds());
+    o.profile->Add(Phase::kWrite, writer.write_nanoseconds());
+  }
+  if (frame_error.ok() && !frame_status.ok()) frame_error = frame_status;
+  // The guard stopped the world (or the cache could not be read): the frames before are
+  // sound and kept.
+  if (frame_error.ok() && !source_status.ok()) frame_error = source_status;
+  collect_written();
+  Status manifest_error;
+  if (frames_to_folder) {
+    if (!manifest.frames.empty()) {
+      // Also after a failed write (a full disk): the frames that are whole stay usable.
+      manifest_error = write_manifest();
+    } else {
+      remove_if_made();  // nothing in it: leave no folder or manifest behind
+    }
+  }
+  if (!stopped && frame_error.ok() && manifest_error.ok() && !o.video.empty() && !interrupted) {
+    frame_error = video.Close();
+  }
+  progress.Finish();
+  result.listed = static_cast<int>(manifest.frames.size());
+  result.wall = SecondsSince(t0);
+  if (!frame_error.ok() || !manifest_error.ok()) {
+    result.exit = ShotExit::kFailure;
+    if (!frame_error.ok()) result.error = frame_error.message();
+    if (!manifest_error.ok()) {
+      const std::string lost = manifest_error.message() + " (the list of the " +
+                               std::to_string(result.listed) +
+                               " frames written whole is lost: --resume will redo them)";
+      if (result.error.empty()) result.error = lost; else result.note = "error: " + lost;
+    } else if (result.listed > 0) {
+      result.note = manifest_path.string() + " lists the " + std::to_string(result.listed) +
+                    " frames written whole: rerun with --resume to go on";
+    }
+    return result;
+  }
+  if (interrupted) {
+    result.exit = ShotExit::kInterrupted;
+    result.signal = signal;
+    return result;
+  }
+  result.note = source_note;
+  return result;
+}
+
+ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
+  ShotResult result;
+  result.steps = model.StepCount();
+  std::optional<AtomicFile> csv;
+  if (!o.csv.empty()) {
+    csv.emplace(o.csv);
+    if (Status s = csv->Open(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
+  // The cache, and where the simulation starts: t = 0, or the checkpoint --resume found.
+  std::optional<World> world;
+  std::optional<FrameSampler> sampler;
+  CacheWriter cache;
+  if (!o.cache.empty()) {
+    std::string scene_bytes;
+    if (Status s = ReadRegularFile(o.scene_path, kMaxSceneBytesToHash, &scene_bytes); !s.ok()) {
+      return Fail(ShotExit::kFailure, "cannot read '" + o.scene_path + "': " + s.message());
+    }
+    const CacheIdentity identity =
+        ShotCacheIdentity(o.build_id, ShotSceneHash(scene_bytes, model), model);
+    if (o.resume) {
+      CacheCheckpoint from;
+      if (Status s = CacheWriter::Resume(o.cache, identity, &cache, &from); !s.ok()) {
+        return Fail(ShotExit::kFailure, s.message());
+      }
+      if (!from.payload.empty()) {
+        State state;
+        SamplerState sampler_state;
+        if (Status s = DecodeCheckpoint(from.payload, model, &state, &sampler_state); !s.ok()) {
+          return Fail(ShotExit::kFailure, s.Prefixed("cache '" + o.cache + "': ").message());
+        }
+        world.emplace(model, std::move(state));
+        sampler.emplace(*world, std::move(sampler_state));
+      }
+      result.resumed_from = from.next_frame;
+    } else if (Status s = CacheWriter::Create(o.cache, identity, o.checkpoint_every, &cache);
+               !s.ok()) {
+      return Fail(ShotExit::kFailure, s.message());
+    }
+  }
+  if (!world) {
+    world.emplace(model);
+    sampler.emplace(*world);
+  }
+  world->SetProfile(o.profile);
+  sampler->SetProfile(o.profile);
+  std::string rows;
+  Status write_status;
+  auto flush_rows = [&]() {
+    if (!csv) return true;
+    const bool ok = std::fwrite(rows.data(), 1, rows.size(), csv->file()) == rows.size();
+    rows.clear();
+    return ok;
+  };
+  if (csv) {
+    rows = TelemetryHeader();
+    rows += '\n';
+    AppendTelemetryRows(*world, &rows);
+  }
+  const std::int64_t start_step = world->state().step;
+  Progress progress(static_cast<long>(result.steps), "steps", o.progress);
+  auto stop_signal = [&]() { return o.stop ? o.stop() : 0; };
+  std::int64_t last_checkpoint = sampler->state().next_frame;
+  // The cache's own interval (a resumed cache keeps the one it was begun with).
+  const int every = cache.is_open() ? cache.checkpoint_every() : 0;
+  bool stopped = false;
+  // After every timestep: telemetry, a checkpoint every checkpoint_every frames.
+  auto after_step = [&]() {
+    progress.Update(static_cast<long>(world->state().step));
+    if (csv) {
+      PhaseTimer timer(o.profile, Phase::kWrite);
+      AppendTelemetryRows(*world, &rows);
+      if (rows.size() > (1u << 20) && !flush_rows()) {
+        write_status = Status::Error("cannot write '" + o.csv + "': " + std::strerror(errno));
+        return false;
+      }
+    }
+    const std::int64_t next = sampler->state().next_frame;
+    if (every > 0 && next < model.FrameCount() && next - last_checkpoint >= every) {
+      PhaseTimer timer(o.profile, Phase::kWrite);
+      write_status = cache.AppendCheckpoint(next, EncodeCheckpoint(world->state(), sampler->state()));
+      if (!write_status.ok()) return false;
+      last_checkpoint = next;
+    }
+    return stop_signal() == 0;
+  };
+  const auto t0 = Clock::now();
+  if (cache.is_open()) {
+    // The frames, into the cache, as the simulation makes them.
+    stopped = !sampler->Run(model.FrameCount() - 1, [&](const FrameSnapshot& f) {
+      PhaseTimer timer(o.profile, Phase::kWrite);
+      write_status = cache.AppendFrame(f);
+      if (o.profile) ++o.profile->frames;
+      return write_status.ok();
+    }, after_step);
+  }
+  // The timesteps after the last frame (the CSV goes to the end of `duration`).
+  while (!stopped && !world->failed() && world->state().step < result.steps) {
+    world->Step();
+    if (world->failed()) break;  // the guard: no row of the broken state
+    if (!after_step()) stopped = true;
+  }
+  result.wall = SecondsSince(t0);
+  progress.Finish();
+  result.steps_done = world->state().step - start_step;
+  result.time = world->state().time;
+  result.contacts_max = world->state().contacts_max;
+  if (const int sig = stop_signal(); sig != 0) {
+    csv.reset();  // removes the temporary file: no partial CSV is left
+    result.exit = ShotExit::kInterrupted;
+    result.signal = sig;
+    return result;
+  }
+  if (!write_status.ok()) return Fail(ShotExit::kFailure, write_status.message());
+  if (world->failed()) {
+    // The guard: the rows so far are of sound states, and they show the way to the blow-up.
+    result.exit = ShotExit::kFailure;
+    result.world_failed = true;
+    result.error = world->failure();
+    if (csv) {
+      const bool written = flush_rows() && csv->Commit().ok();
+      result.note = written ? "'" + o.csv + "' holds the steps before it"
+                            : "'" + o.csv + "' could not be written either";
+    }
+    return result;
+  }
+  if (cache.is_open()) {
+    if (Status s = cache.Finish(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
+  if (csv) {
+    if (!flush_rows()) {
+      return Fail(ShotExit::kFailure, "cannot write '" + o.csv + "': " + std::strerror(errno));
+    }
+    if (Status s = csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
+  return result;
+}
+
+}  // namespace guidesim

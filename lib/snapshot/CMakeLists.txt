@@ -1,0 +1,2 @@
+add_library(guidesim_snapshot INTERFACE)
+target_link_libraries(guidesim_snapshot INTERFACE guidesim_math)

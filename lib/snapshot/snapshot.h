@@ -1,0 +1,50 @@
+#pragma once
+// The frame-snapshot stage between simulation and rendering: everything one frame shows.
+// The simulation (sim/frames.h) makes one FrameSnapshot per frame; the simulation cache
+// (cache/) stores them; the renderer (render/) draws them and nothing else. Plain data, no
+// behaviour, so that a snapshot read back from a cache is the same, bit for bit, as the one
+// the simulation made (and the frame drawn from it the same, byte for byte).
+#include <cstdint>
+#include <vector>
+
+#include "math/pose.h"
+#include "math/trimesh.h"
+#include "math/types.h"
+
+namespace guidesim {
+
+// The overlay marks of one body with a translation actuator (the paper's Figure 1).
+struct GuideMark {
+  int body = -1;                 // index in Model::bodies
+  bool active = false;           // spawned; the marks below mean nothing before
+  Vec3 target{0, 0, 0};          // the translation target (unit: m)
+  Vec3 force{0, 0, 0};           // the actuator force divided by max_force (dimensionless)
+  // The body frame origin at the end of every control timestep since the previous snapshot
+  // (the first snapshot: since t = 0, the initial position included), oldest first: the
+  // trail is the concatenation of these over the frames so far, then the frame's own pose.
+  std::vector<Vec3> trail;
+};
+
+// A contact point touching at the frame (speculative contacts still apart are left out).
+struct ContactMark {
+  Vec3 point{0, 0, 0};           // midway between the two surfaces (unit: m)
+  Vec3 normal{0, 1, 0};          // unit, from the first body towards the second
+};
+
+// The surface of a body whose shape changes (deformable bodies), this frame, in the body
+// frame: it replaces the body's static mesh for this frame only.
+struct BodyMesh {
+  int body = -1;                 // index in Model::bodies
+  TriMesh mesh;                  // vertices in the body frame (unit: m), CCW triangles
+};
+
+struct FrameSnapshot {
+  std::int64_t frame = 0;        // 0-based frame index
+  double time = 0;               // frame / fps (unit: s)
+  std::vector<BodyPose> poses;   // one per Model::bodies entry
+  std::vector<GuideMark> guides; // one per body with a translation actuator, in body order
+  std::vector<ContactMark> contacts;  // touching contacts, in detection order
+  std::vector<BodyMesh> meshes;  // per-frame surfaces, in body order; empty for rigid scenes
+};
+
+}  // namespace guidesim
