@@ -281,7 +281,7 @@ int RunSimulate(const SimulateArgs& args) {
                      r.error.c_str(), done, steps, r.note.empty() ? "" : ("; " + r.note).c_str(),
                      kept.c_str());
       } else {
-        std::cerr << "guidesim: error: " << r.error << "\n";
+        std::cerr << "guidesim simulate: error: " << r.error << "\n";
       }
       return r.exit == ShotExit::kUsage ? kExitUsage : kExitFailure;
     case ShotExit::kOk:
