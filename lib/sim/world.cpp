@@ -110,7 +110,10 @@ double World::KineticEnergy(size_t i) const {
 //              timestep (Guide).
 void World::Step(const SubstepObserver& observer) {
   if (failed()) return;  // a world that blew up stays where it stopped
-  if (state_.step == 0 && !CheckHealth()) return;  // a state built by hand, not by the loader
+  // A state the World did not make itself (built by hand, or restored from a checkpoint) is
+  // checked before its first step too.
+  if (!started_ && !CheckHealth()) return;
+  started_ = true;
   DetectContacts();
   if (failed()) return;
   for (int k = 0; k < compiled_.model.substeps; ++k) {

@@ -164,6 +164,7 @@ class World {
   std::vector<ContactSoftness> softness_;  // per contact, when softness_fn_ is set
   ContactSoftnessFn softness_fn_;
   StepProfile* profile_ = nullptr;
+  bool started_ = false;         // Step has checked the state it started from (CheckHealth)
 };
 
 }  // namespace guidesim

@@ -4,6 +4,7 @@
 // (EncodeState / DecodeState), and the states are compared as bytes.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "scene/loader.h"
@@ -108,6 +109,34 @@ TEST(StateCodec, EveryTruncationIsRefused) {
     State s;
     EXPECT_FALSE(DecodeState(std::string_view(bytes).substr(0, n), m, &s).ok()) << n;
   }
+}
+
+}  // namespace
+}  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// A restored state is checked before its first step, as one made at t = 0 is: a checkpoint
+// whose numbers are broken never reaches the frames.
+TEST(Restart, ABrokenRestoredStateStopsBeforeItsFirstStep) {
+  const Model m = Load("knockdown");
+  World original(m);
+  for (int k = 0; k < 10; ++k) original.Step();
+  State copy = original.state();
+  for (size_t i = 0; i < copy.bodies.size(); ++i) {
+    if (!m.bodies[i].is_static) {
+      copy.bodies[i].v.x() = std::numeric_limits<double>::infinity();
+      break;
+    }
+  }
+  World restored(m, copy);
+  const std::int64_t substeps = restored.state().substep;
+  restored.Step();
+  ASSERT_TRUE(restored.failed());
+  EXPECT_NE(restored.failure().find("became non-finite at t = 0.2 s"), std::string::npos)
+      << restored.failure();
+  EXPECT_EQ(restored.state().substep, substeps);  // no substep ran
 }
 
 }  // namespace
