@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of tests/fuzz for a given time each, from the seed corpus.
-#   scripts/fuzz.sh [SECONDS] [TARGET...]   default: 60 s, every target (fuzz_scene fuzz_mesh)
+#   scripts/fuzz.sh [SECONDS] [TARGET...]   default: 60 s, every target (fuzz_scene fuzz_mesh fuzz_cache)
 #   scripts/fuzz.sh --replay [TARGET...]    only replay the saved findings (see below)
 # First it replays every input saved under tests/fuzz/findings/TARGET/ (each a past finding,
 # kept as a regression input: it must pass now), then it fuzzes.
@@ -24,7 +24,7 @@ if [ "${1:-}" = "--replay" ]; then REPLAY_ONLY=1; shift; set -- 0 "$@"; fi
 SECONDS_EACH=${1:-60}
 [ $# -gt 0 ] && shift
 case $SECONDS_EACH in ''|*[!0-9]*) echo "usage: scripts/fuzz.sh [SECONDS] [TARGET...]" >&2; exit 2;; esac
-ALL_TARGETS=(fuzz_scene fuzz_mesh)
+ALL_TARGETS=(fuzz_scene fuzz_mesh fuzz_cache)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL_TARGETS[@]}")
 for t in "${TARGETS[@]}"; do
@@ -75,8 +75,8 @@ done
 
 WORK="$ROOT/$BUILD_DIR/fuzz"
 rm -rf "$WORK/seeds" && tests/fuzz/make-corpus.sh "$WORK/seeds" 2>/dev/null || { echo "fuzz: seed corpus failed" >&2; exit 2; }
-max_len() { case $1 in fuzz_scene) echo 65536;; fuzz_mesh) echo 65536;; esac; }
-dict() { case $1 in fuzz_scene) echo tests/fuzz/scene.dict;; fuzz_mesh) echo tests/fuzz/mesh.dict;; esac; }
+max_len() { case $1 in fuzz_scene) echo 65536;; fuzz_mesh) echo 65536;; fuzz_cache) echo 131072;; esac; }
+dict() { case $1 in fuzz_scene) echo tests/fuzz/scene.dict;; fuzz_mesh) echo tests/fuzz/mesh.dict;; fuzz_cache) echo tests/fuzz/cache.dict;; esac; }
 
 run_one() {
   local t=$1 dir="$WORK/$1"

@@ -3,6 +3,7 @@
 # them, prepares the seed corpus (make-corpus.sh) and runs them.
 #   fuzz_scene  bytes -> LoadSceneFromString  (dictionary scene.dict)
 #   fuzz_mesh   first byte: format, rest -> ReadMeshFile, CheckTopology, ConvexHull (mesh.dict)
+#   fuzz_cache  bytes -> a cache file -> CacheReader, every frame, the last checkpoint (cache.dict)
 function(guidesim_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${F_SOURCES})
@@ -14,3 +15,4 @@ endfunction()
 
 guidesim_fuzzer(fuzz_scene SOURCES scene_fuzzer.cpp LIBS guidesim_scene)
 guidesim_fuzzer(fuzz_mesh SOURCES mesh_fuzzer.cpp LIBS guidesim_io)
+guidesim_fuzzer(fuzz_cache SOURCES cache_fuzzer.cpp LIBS guidesim_cache)

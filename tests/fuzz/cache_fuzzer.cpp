@@ -5,13 +5,16 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 
 #include "cache/cache.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/tmp/guidesim_fuzz_cache_" + std::to_string(::getpid()) + ".gsc";
+  // In TMPDIR (scripts/fuzz.sh points it into the build folder).
+  static const std::string path =
+      (std::filesystem::temp_directory_path() / ("guidesim_fuzz_cache_" + std::to_string(::getpid()) + ".gsc")).string();
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return 0;
   std::fwrite(data, 1, size, f);
