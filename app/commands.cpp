@@ -233,6 +233,17 @@ int RunSimulate(const SimulateArgs& args) {
                  "only the resumed steps): write it with a run of its own\n";
     return kExitUsage;
   }
+  if (args.checkpoint_every_given && args.cache.empty()) {
+    std::cerr << "guidesim simulate: error: --checkpoint-every needs --cache (the checkpoints "
+                 "go into the cache)\n";
+    return kExitUsage;
+  }
+  if (args.checkpoint_every_given && args.resume) {
+    std::cerr << "guidesim simulate: error: --checkpoint-every cannot go with --resume (a "
+                 "resumed cache keeps the interval it was begun with, so that it ends with the "
+                 "bytes of an uninterrupted run)\n";
+    return kExitUsage;
+  }
   if (args.checkpoint_every < 0) {
     std::cerr << "guidesim simulate: error: --checkpoint-every: expected 0 (none) or a number "
                  "of frames, got " << args.checkpoint_every << "\n";

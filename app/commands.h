@@ -26,6 +26,7 @@ struct SimulateArgs {
   std::string csv;
   std::string cache;             // write the simulation cache (cache/cache.h)
   int checkpoint_every = 25;     // frames between the cache's State checkpoints; 0: none
+  bool checkpoint_every_given = false;  // --checkpoint-every was on the command line
   bool resume = false;           // continue the cache from its last checkpoint
   bool profile = false;          // print the per-phase times
   bool stats = false;

@@ -47,9 +47,10 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--cache", sim.cache,
                       "Write a simulation cache: every frame's snapshot and a State checkpoint "
                       "every --checkpoint-every frames (docs/cache-format.md)");
-  sim_cmd->add_option("--checkpoint-every", sim.checkpoint_every,
-                      "Frames between the cache's checkpoints (0: none)")
-      ->capture_default_str();
+  CLI::Option* checkpoint_every =
+      sim_cmd->add_option("--checkpoint-every", sim.checkpoint_every,
+                          "Frames between the cache's checkpoints (0: none)")
+          ->capture_default_str();
   sim_cmd->add_flag("--resume", sim.resume,
                     "With --cache: continue an interrupted cache from its last checkpoint");
   sim_cmd->add_flag("--profile", sim.profile,
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
 
   RenderArgs render;
   CLI::App* render_cmd =
-      app.add_subcommand("render", "Simulate the scene and write its frames as PNG files");
+      app.add_subcommand("render", "Simulate the scene (or read a simulation cache) and write its "
+                                   "frames as PNG files");
   render_cmd->add_option("scene", render.scene, "Scene file (YAML, format v1)")->required();
   render_cmd->add_option("--assets", render.assets,
                          "Folder searched for mesh files after the scene's folder (repeatable; "
@@ -131,7 +133,10 @@ int main(int argc, char** argv) {
   }
 
   if (*check_cmd) return RunCheck(check);
-  if (*sim_cmd) return RunSimulate(sim);
+  if (*sim_cmd) {
+    sim.checkpoint_every_given = checkpoint_every->count() > 0;
+    return RunSimulate(sim);
+  }
   if (*render_cmd) return RunRender(render);
   if (*diff_cmd) return RunDiff(diff);
   return kExitUsage;

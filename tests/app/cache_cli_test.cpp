@@ -141,6 +141,18 @@ TEST(CacheCli, UsageMistakes) {
   r = Guidesim("simulate " + ShellQuote(kBird) + " -q --resume --cache x.gsc --csv x.csv");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--csv cannot go with --resume"), std::string::npos) << r.err;
+  // An option that would do nothing is refused, not ignored.
+  r = Guidesim("simulate " + ShellQuote(kBird) + " -q --checkpoint-every 5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--checkpoint-every needs --cache"), std::string::npos) << r.err;
+  r = Guidesim("simulate " + ShellQuote(kBird) + " -q --resume --cache x.gsc --checkpoint-every 5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--checkpoint-every cannot go with --resume"), std::string::npos) << r.err;
+  r = Guidesim("simulate " + ShellQuote(kBird) + " -q --cache x.gsc --checkpoint-every -1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--checkpoint-every: expected 0 (none) or a number of frames, got -1"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists("x.gsc"));
 }
 
 TEST(CacheCli, ProfilePrintsEveryPhase) {
