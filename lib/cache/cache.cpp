@@ -263,34 +263,6 @@ void SyncParentFolder(const std::string& path) {
 
 // ---------------------------------------------------------------------------- CacheReader
 
-CacheReader::~CacheReader() { Close(); }
-
-void CacheReader::Close() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-}
-
-CacheReader::CacheReader(CacheReader&& other) noexcept { *this = std::move(other); }
-
-CacheReader& CacheReader::operator=(CacheReader&& other) noexcept {
-  if (this != &other) {
-    Close();
-    fd_ = std::exchange(other.fd_, -1);
-    path_ = std::move(other.path_);
-    identity_ = std::move(other.identity_);
-    checkpoint_every_ = other.checkpoint_every_;
-    header_end_ = other.header_end_;
-    scan_offset_ = other.scan_offset_;
-    records_ = other.records_;
-    frame_offsets_ = std::move(other.frame_offsets_);
-    checkpoints_ = std::move(other.checkpoints_);
-    frame_bytes_ = other.frame_bytes_;
-    checkpoint_bytes_ = other.checkpoint_bytes_;
-    complete_ = other.complete_;
-    torn_ = std::move(other.torn_);
-  }
-  return *this;
-}
 
 Status CacheReader::Open(const std::string& path, const CacheIdentity& expected, CacheReader* out) {
   return OpenImpl(path, &expected, false, out);
@@ -636,30 +608,6 @@ Status CacheReader::CheckpointAtOrBefore(std::int64_t frame,
 
 // ---------------------------------------------------------------------------- CacheWriter
 
-CacheWriter::~CacheWriter() { Close(); }
-
-void CacheWriter::Close() {
-  if (fd_ >= 0) ::close(fd_);  // releases the lock
-  fd_ = -1;
-}
-
-CacheWriter::CacheWriter(CacheWriter&& other) noexcept { *this = std::move(other); }
-
-CacheWriter& CacheWriter::operator=(CacheWriter&& other) noexcept {
-  if (this != &other) {
-    Close();
-    fd_ = std::exchange(other.fd_, -1);
-    path_ = std::move(other.path_);
-    identity_ = std::move(other.identity_);
-    checkpoint_every_ = other.checkpoint_every_;
-    offset_ = other.offset_;
-    frames_ = other.frames_;
-    last_checkpoint_ = other.last_checkpoint_;
-    failed_ = other.failed_;
-    encode_buffer_ = std::move(other.encode_buffer_);
-  }
-  return *this;
-}
 
 Status CacheWriter::Create(const std::string& path, const CacheIdentity& identity,
                            int checkpoint_every, CacheWriter* out) {
@@ -721,7 +669,7 @@ Status CacheWriter::Resume(const std::string& path, const CacheIdentity& identit
     return Status::Error(cannot + std::strerror(errno));
   }
   CacheWriter w;
-  w.fd_ = std::exchange(r.fd_, -1);  // with its lock
+  w.fd_ = std::move(r.fd_);  // with its lock
   w.path_ = path;
   w.identity_ = r.identity_;
   w.checkpoint_every_ = r.checkpoint_every_;
@@ -829,7 +777,7 @@ Status CacheWriter::Finish() {
     failed_ = true;
     return Status::Error(cannot + std::strerror(errno));
   }
-  Close();
+  fd_.reset();  // releases the lock
   return OkStatus();
 }
 

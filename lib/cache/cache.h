@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/status.h"
+#include "core/unique_fd.h"
 #include "snapshot/snapshot.h"
 
 namespace guidesim {
@@ -53,11 +54,6 @@ struct CacheCheckpoint {
 class CacheWriter {
  public:
   CacheWriter() = default;
-  ~CacheWriter();
-  CacheWriter(CacheWriter&& other) noexcept;
-  CacheWriter& operator=(CacheWriter&& other) noexcept;
-  CacheWriter(const CacheWriter&) = delete;
-  CacheWriter& operator=(const CacheWriter&) = delete;
 
   // Starts a new cache at `path`, replacing an existing cache there (it refuses to replace a
   // file that is not empty and is not a guidesim cache: a mistyped --cache scene.yaml must
@@ -103,9 +99,7 @@ class CacheWriter {
   // Writes one record of payload prefix + body at offset_.
   Status AppendRecord(std::uint32_t type, std::string_view prefix, std::string_view body,
                       const char* what);
-  void Close();
-
-  int fd_ = -1;
+  UniqueFd fd_;  // closing it releases the lock
   std::string path_;
   CacheIdentity identity_;
   int checkpoint_every_ = 0;
@@ -120,11 +114,6 @@ class CacheWriter {
 class CacheReader {
  public:
   CacheReader() = default;
-  ~CacheReader();
-  CacheReader(CacheReader&& other) noexcept;
-  CacheReader& operator=(CacheReader&& other) noexcept;
-  CacheReader(const CacheReader&) = delete;
-  CacheReader& operator=(const CacheReader&) = delete;
 
   // Opens `path`, checks its header against `expected` and scans every record: checksums,
   // order (frames 0, 1, 2, ...; checkpoints after the frames they follow; the end record
@@ -174,9 +163,7 @@ class CacheReader {
                          CacheReader* out);
   Status Scan();
   Status ReadPayload(const Span& span, std::uint32_t type, std::string* payload) const;
-  void Close();
-
-  int fd_ = -1;
+  UniqueFd fd_;
   std::string path_;
   CacheIdentity identity_;
   int checkpoint_every_ = 0;

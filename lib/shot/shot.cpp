@@ -204,9 +204,8 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   if (!o.video.empty()) {
     if (Status s = VideoWriter::CheckFolder(o.video); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
-  const std::uint64_t scene_hash_bytes_limit = kMaxSceneBytesToHash;
   std::string scene_bytes;
-  if (Status s = ReadRegularFile(o.scene_path, scene_hash_bytes_limit, &scene_bytes); !s.ok()) {
+  if (Status s = ReadRegularFile(o.scene_path, kMaxSceneBytesToHash, &scene_bytes); !s.ok()) {
     return Fail(ShotExit::kFailure, "cannot read '" + o.scene_path + "': " + s.message());
   }
   // The frames' source, checked before anything is written.

@@ -410,7 +410,7 @@ void World::Substep() {
   }
   {
     PhaseTimer timer(profile_, Phase::kIntegrate);
-    Integrate();
+    Integrate(constrained);
   }
   if (constrained) {
     PhaseTimer timer(profile_, Phase::kSolve);
@@ -454,9 +454,9 @@ void World::SolveConstraints(bool use_bias) {
   solver_.Solve(&solver_bodies_, compiled_.h, use_bias);
 }
 
-// Positions and orientations from the solved velocities over h.
-void World::Integrate() {
-  const bool constrained = !solver_.contacts().empty() || !compiled_.joints.empty();
+// Positions and orientations from the solved velocities over h (and, when constraints are
+// solved after it, the bodies' world inverse inertia at their new orientations).
+void World::Integrate(bool constrained) {
   for (size_t i = 0; i < solver_bodies_.size(); ++i) {
     SolverBody& b = solver_bodies_[i];
     if (b.inv_mass == 0) continue;

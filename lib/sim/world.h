@@ -139,7 +139,7 @@ class World {
   void Substep();
   void ApplyForces();
   void SolveConstraints(bool use_bias);
-  void Integrate();
+  void Integrate(bool constrained);
   void SpawnBodies();
   bool CheckHealth();
 
