@@ -5,6 +5,7 @@
 #include "collision/collision.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -298,6 +299,123 @@ struct CollisionWorld::Impl {
     return OkStatus();
   }
 };
+
+
+namespace {
+
+// A flat face as a SurfacePiece: its corners (world, CCW seen from outside) and their plane.
+void AddPolygon(const Vec3* corners, int count, const Vec3& normal, std::vector<SurfacePiece>* out) {
+  SurfacePiece& piece = out->emplace_back();
+  piece.kind = SurfacePiece::Kind::kPolygon;
+  piece.normal = normal;
+  piece.offset = normal.dot(corners[0]);
+  piece.polygon.assign(corners, corners + count);
+}
+
+// Whether the plane n.x = d crosses the box [lo, hi].
+bool PlaneCrossesBox(const Vec3& n, double d, const Vec3& lo, const Vec3& hi) {
+  const Vec3 c = 0.5 * (lo + hi), e = 0.5 * (hi - lo);
+  return std::abs(n.dot(c) - d) <= n.cwiseAbs().dot(e);
+}
+
+}  // namespace
+
+void CollisionWorld::SurfaceNear(int body, const CollisionPose& pose, const Vec3& lo,
+                                 const Vec3& hi, std::vector<SurfacePiece>* out) {
+  out->clear();
+  Impl& m = *impl_;
+  const Mat3 body_R = pose.rotation.normalized().toRotationMatrix();
+  for (const collision::Geom& g : m.geoms) {
+    if (g.body != body) continue;
+    if (g.type == GeomType::kPlane) {
+      if (!PlaneCrossesBox(g.plane_n, g.plane_d, lo, hi) &&
+          g.plane_n.dot(0.5 * (lo + hi)) > g.plane_d) {
+        continue;  // the box is wholly outside the half-space
+      }
+      SurfacePiece& piece = out->emplace_back();
+      piece.kind = SurfacePiece::Kind::kPlane;
+      piece.normal = g.plane_n;
+      piece.offset = g.plane_d;
+      continue;
+    }
+    const Vec3 p = g.has_local ? Vec3(pose.position + body_R * g.local_p) : pose.position;
+    const Mat3 R = g.has_local ? Mat3(body_R * g.local_R) : body_R;
+    if (g.type == GeomType::kMesh) {
+      const MeshBvh& bvh = *m.meshes[static_cast<size_t>(g.mesh)];
+      // The query box in the mesh frame: the box of the world box's corners.
+      const Vec3 c = R.transpose() * (0.5 * (lo + hi) - p);
+      const Vec3 e = R.transpose().cwiseAbs() * (0.5 * (hi - lo));
+      m.tris.clear();
+      bvh.Query(c - e, c + e, &m.tris, &m.stack);
+      const TriMesh& mesh = bvh.mesh();
+      for (const int t : m.tris) {
+        const std::array<int, 3>& tri = mesh.triangles[static_cast<size_t>(t)];
+        const Vec3 corners[3] = {p + R * mesh.vertices[static_cast<size_t>(tri[0])],
+                                 p + R * mesh.vertices[static_cast<size_t>(tri[1])],
+                                 p + R * mesh.vertices[static_cast<size_t>(tri[2])]};
+        const Vec3 n = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+        const double len = n.norm();
+        if (!(len > 0)) continue;
+        AddPolygon(corners, 3, n / len, out);
+      }
+      continue;
+    }
+    const collision::ConvexGeom& cg = g.convex;
+    switch (cg.kind) {
+      case GeomKind::kSphere:
+      case GeomKind::kCapsule:
+      case GeomKind::kCylinder: {
+        SurfacePiece& piece = out->emplace_back();
+        piece.kind = cg.kind == GeomKind::kSphere    ? SurfacePiece::Kind::kSphere
+                     : cg.kind == GeomKind::kCapsule ? SurfacePiece::Kind::kCapsule
+                                                      : SurfacePiece::Kind::kCylinder;
+        piece.centre = p;
+        piece.rotation = R;
+        piece.radius = cg.radius;
+        piece.half_length = cg.half_length;
+        break;
+      }
+      case GeomKind::kBox: {
+        // Six faces, each CCW seen from outside: axis i, side s.
+        for (int i = 0; i < 3; ++i) {
+          const int j = (i + 1) % 3, k = (i + 2) % 3;
+          for (const double s : {1.0, -1.0}) {
+            const Vec3 n = s * R.col(i);
+            const double d = n.dot(p) + cg.half[i];
+            if (!PlaneCrossesBox(n, d, lo, hi)) continue;
+            const Vec3 fc = p + s * cg.half[i] * R.col(i);
+            const Vec3 u = cg.half[j] * R.col(j), v = s * cg.half[k] * R.col(k);
+            const Vec3 corners[4] = {fc - u - v, fc + u - v, fc + u + v, fc - u + v};
+            AddPolygon(corners, 4, n, out);
+          }
+        }
+        break;
+      }
+      case GeomKind::kHull: {
+        const collision::HullData& h = *cg.hull;
+        Vec3 corners[64];
+        std::vector<Vec3> many;
+        for (const collision::HullData::Face& f : h.faces) {
+          const Vec3 n = R * f.normal;
+          const double d = f.offset + n.dot(p);
+          if (!PlaneCrossesBox(n, d, lo, hi)) continue;
+          Vec3* at = corners;
+          if (f.count > 64) {
+            many.resize(static_cast<size_t>(f.count));
+            at = many.data();
+          }
+          for (int c = 0; c < f.count; ++c) {
+            at[c] = p + R * h.vertices[static_cast<size_t>(h.face_verts[static_cast<size_t>(f.first + c)])];
+          }
+          AddPolygon(at, f.count, n, out);
+        }
+        break;
+      }
+      case GeomKind::kTriangle:
+        break;  // only placed mesh triangles have this kind
+    }
+  }
+}
 
 CollisionWorld::CollisionWorld(const Model& model) : impl_(std::make_unique<Impl>(model)) {}
 CollisionWorld::~CollisionWorld() = default;

@@ -56,6 +56,26 @@ struct ContactQuery {
   size_t pairs_per_shape = 0;
 };
 
+// A piece of a rigid body's surface placed in the world, for contact models that integrate
+// over the surface itself (the implicit deformable bodies, deform/contact.h). Flat faces
+// (boxes, hulls, static mesh triangles) are convex polygons; spheres, capsules and cylinders
+// stay curved; planes are planes.
+struct SurfacePiece {
+  enum class Kind { kPlane, kPolygon, kSphere, kCapsule, kCylinder };
+  Kind kind = Kind::kPlane;
+  // kPlane, kPolygon: the unit outward normal and the offset (normal . x = offset on the
+  // surface; the solid side is normal . x < offset).
+  Vec3 normal{0, 1, 0};
+  double offset = 0;
+  // kPolygon: the face's corners, convex, counter-clockwise seen from outside (world, m).
+  std::vector<Vec3> polygon;
+  // kSphere, kCapsule, kCylinder: the centre, and worldFromPiece whose local Y is the axis.
+  Vec3 centre{0, 0, 0};
+  Mat3 rotation = Mat3::Identity();
+  double radius = 0;             // (unit: m)
+  double half_length = 0;        // capsule: half its segment; cylinder: half its height (m)
+};
+
 class CollisionWorld {
  public:
   // Builds the collision geometry of every body of `model` (which must outlive this).
@@ -75,6 +95,12 @@ class CollisionWorld {
   // or when `poses`, `query.margins` or `query.active` do not have one entry per body.
   Status FindContacts(const std::vector<CollisionPose>& poses, const ContactQuery& query,
                       std::vector<Contact>* out);
+
+  // The surface of body `body` at `pose` near the world box [lo, hi]: every piece of it whose
+  // bounds overlap the box (static mesh triangles through their tree; every face of a box or
+  // a hull whose plane passes the box), replacing *out, in a fixed order.
+  void SurfaceNear(int body, const CollisionPose& pose, const Vec3& lo, const Vec3& hi,
+                   std::vector<SurfacePiece>* out);
 
  private:
   struct Impl;

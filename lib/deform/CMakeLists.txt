@@ -1,3 +1,3 @@
-# The implicit deformable model (issue 11, in progress): its field, cores and closed forms.
-add_library(guidesim_deform field.cpp)
-target_link_libraries(guidesim_deform PUBLIC guidesim_scene PRIVATE guidesim_warnings)
+# The implicit deformable model: cores, depth field, contact quadrature, display surface.
+add_library(guidesim_deform field.cpp flesh.cpp contact.cpp display.cpp)
+target_link_libraries(guidesim_deform PUBLIC guidesim_collision guidesim_scene PRIVATE guidesim_warnings)

@@ -92,6 +92,45 @@ double ShapeVolume(const Shape& s) {
   return 0;
 }
 
+// ---- deformable bodies (scene key `deformable`, issue 11) ----------------------------------
+
+// Limits of the `deformable` key (docs/scene-format.md, "Limits").
+constexpr double kMaxStiffness = 1e12;      // deformable.stiffness (unit: N/m^3)
+constexpr double kMaxFleshDamping = 1e3;    // deformable.damping (unit: s/m)
+constexpr double kMaxBulge = 100;           // deformable.bulge (M / indentation)
+
+// The shape form named under a body's `shape` (its first known key), or "" when there is none.
+std::string ShapeFormOf(const MapView::Entry* shape) {
+  if (!shape || !shape->value.node.IsMap()) return "";
+  static const std::vector<std::string> kForms = {"sphere", "box",  "capsule", "cylinder",
+                                                  "plane",  "mesh", "compound"};
+  for (const auto& kv : shape->value.node) {
+    if (!kv.first.IsScalar()) continue;
+    if (std::find(kForms.begin(), kForms.end(), kv.first.Scalar()) != kForms.end()) {
+      return kv.first.Scalar();
+    }
+  }
+  return "";
+}
+
+// The smallest half-size of a sphere, capsule, box or cylinder (m), which a deformable body's
+// thickness must stay under (its core is the shape shrunk by the thickness), and what it is.
+struct HalfSize {
+  double value = 0;
+  std::string what;
+};
+HalfSize SmallestHalfSize(const Shape& s) {
+  switch (s.kind) {
+    case ShapeKind::kSphere: return {s.radius, "the sphere's radius"};
+    case ShapeKind::kCapsule: return {s.radius, "the capsule's radius"};
+    case ShapeKind::kBox: return {s.size.minCoeff() / 2, "half the box's smallest edge"};
+    case ShapeKind::kCylinder:
+      if (s.radius <= s.length / 2) return {s.radius, "the cylinder's radius"};
+      return {s.length / 2, "half the cylinder's length"};
+    default: return {0, ""};
+  }
+}
+
 // Reads one scene document into a Model.
 class SceneReader {
  public:
@@ -131,6 +170,9 @@ class SceneReader {
   bool ReadRotation(const Val& v, Quat& out);
   void ReadVisual(const Val& v, const FileLoc& key_loc, Body& body);
   void ReadActuators(const Val& v, Body& body, size_t body_index);
+  // The body's `deformable` key `e` (of the body's map `body_map`) into body.deformable;
+  // `shape_ok`: body.shape was read without error (its size is then checked against).
+  void ReadDeformable(const MapView& body_map, const MapView::Entry& e, bool shape_ok, Body& body);
   void ReadJoints(const Val& v);
   void ReadJoint(const Val& v);
   // Index of the body `name`, reporting "names an unknown body" at `v` when there is none.
@@ -845,8 +887,80 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
       ReadActuators(e->value, b, index);
     }
   }
-  // Reserved for implicit deformable solids; CheckSupported refuses it.
-  if (const MapView::Entry* e = map.Find("deformable")) b.deformable_loc = e->key_loc;
+  if (const MapView::Entry* e = map.Find("deformable")) ReadDeformable(map, *e, shape_ok, b);
+}
+
+void SceneReader::ReadDeformable(const MapView& body_map, const MapView::Entry& e, bool shape_ok,
+                                 Body& body) {
+  // Only shapes with a core (the shape shrunk by the thickness): sphere, capsule, box, cylinder.
+  const std::string form = ShapeFormOf(body_map.Find("shape"));
+  const bool has_core = form != "plane" && form != "mesh" && form != "compound";
+  if (!has_core) {
+    r_.ErrorInItem(body_map.self(), e.key_loc,
+                   "deformable is not allowed on a body with a " + form +
+                       " shape: a deformable body's shape must be a sphere, capsule, box or "
+                       "cylinder (its core is the shape shrunk by the thickness)");
+  }
+  if (body_map.Find("visual")) {
+    r_.ErrorInItem(body_map.self(), e.key_loc,
+                   "deformable cannot go with visual: a deformable body is drawn from its own "
+                   "surface, the shape's, deformed every frame (remove visual or deformable)");
+  }
+  MapView map(r_, e.value, {"thickness", "stiffness", "damping", "bulge", "bulge_width"});
+  if (!map.ok()) return;
+  Deformable d;
+  d.loc = e.key_loc;
+  if (auto x = map.Require("thickness")) {
+    double t = 0;
+    if (Length(*x, t)) {
+      d.thickness = t;
+      // The core exists only under the smallest half-size (unknown when the shape had errors).
+      if (has_core && shape_ok) {
+        const HalfSize h = SmallestHalfSize(body.shape);
+        if (!(t < h.value)) {
+          r_.Error(*x, "must be less than the shape's smallest half-size, here " + h.what + " " +
+                           G(h.value) + " m (got " + r_.Describe(x->node) +
+                           "): the core is the shape shrunk by the thickness");
+        }
+      }
+    }
+  }
+  if (auto x = map.Require("stiffness")) PositiveUpTo(*x, d.stiffness, kMaxStiffness, "N/m^3");
+  if (auto x = map.Get("damping")) {
+    double beta = 0;
+    if (r_.Number(*x, beta, Range::NonNegative())) {
+      if (beta > kMaxFleshDamping) {
+        r_.Error(*x, "must be at most " + G(kMaxFleshDamping) + " s/m (got " +
+                         r_.Describe(x->node) + ")");
+      } else {
+        d.damping = beta;
+      }
+    }
+  }
+  if (auto x = map.Get("bulge")) {
+    double ratio = 0;
+    if (r_.Number(*x, ratio, Range::NonNegative())) {
+      if (ratio > kMaxBulge) {
+        r_.Error(*x, "must be at most " + G(kMaxBulge) + " (got " + r_.Describe(x->node) +
+                         "): the bulge's height over the indentation");
+      } else if (!map.Find("bulge_width") && ratio != 0 &&
+                 !(3 * ratio >= 1 && 3 * ratio < 2)) {
+        // With the default width w = 2 d and M = ratio d: no fold needs M < w/3 (ratio < 2/3),
+        // one hump M >= w/6 (ratio >= 1/3).
+        r_.Error(*x, "must be 0 or at least 1/3 and less than 2/3 when bulge_width is not given "
+                     "(got " + r_.Describe(x->node) +
+                     "): with the default width, twice the indentation, the bulge folds over "
+                     "from 2/3 and has more than one hump below 1/3");
+      } else {
+        d.bulge = ratio;
+      }
+    }
+  }
+  if (auto x = map.Get("bulge_width")) {
+    double w = 0;
+    if (Length(*x, w)) d.bulge_width = w;
+  }
+  body.deformable = d;
 }
 
 bool SceneReader::ReadShape(const Val& v, const ShapeContext& ctx, Shape& out) {
@@ -1458,23 +1572,9 @@ std::vector<std::string> AssetPathFolders(const std::string& colon_separated) {
   return folders;
 }
 
-void CheckSupported(const Model& model, Diagnostics& diagnostics) {
-  std::vector<Diagnostic> found;
-  auto add = [&](const FileLoc& loc, const std::string& message) {
-    found.push_back(Diagnostic{loc, message});
-  };
-  for (const Body& b : model.bodies) {
-    const std::string who = "body '" + b.name + "': ";
-    if (b.deformable_loc) {
-      add(*b.deformable_loc, who + "deformable bodies are not supported yet (reserved for a "
-                                   "later version of the format)");
-    }
-  }
-  std::stable_sort(found.begin(), found.end(), [](const Diagnostic& a, const Diagnostic& b) {
-    if (a.loc.line != b.loc.line) return a.loc.line < b.loc.line;
-    return a.loc.col < b.loc.col;
-  });
-  for (auto& d : found) diagnostics.Error(d.loc, std::move(d.message));
+void CheckSupported(const Model& /*model*/, Diagnostics& /*diagnostics*/) {
+  // Every part of format v1 is simulated: nothing is refused (the last, `deformable`, since
+  // issue 11). Kept as the place for a part that is read before it is built.
 }
 
 }  // namespace guidesim

@@ -116,6 +116,19 @@ struct Visual {
   FileLoc loc;
 };
 
+// An implicit deformable body's flesh (scene key `deformable`, issue 11): a rigid core (the
+// shape shrunk by `thickness`) under a layer of flesh whose pressure is stiffness x depth.
+struct Deformable {
+  double thickness = 0;          // T: the flesh over the core (unit: m), 0 < T < smallest half-size
+  double stiffness = 0;          // k: pressure per metre of compression (unit: N/m^3), > 0
+  double damping = 0;            // beta: Hunt-Crossley dissipation (unit: s/m), >= 0
+  // Display only: the bulge's amplitude over the body's indentation (M / d), and its width w
+  // (unit: m). Unset: the volume-preserving amplitude 5/12 - d/(6R) (about 0.41), w = 2 d.
+  std::optional<double> bulge;
+  std::optional<double> bulge_width;
+  FileLoc loc;                   // the `deformable` key
+};
+
 struct Body {
   std::string name;
   bool is_static = false;
@@ -136,7 +149,7 @@ struct Body {
   std::optional<TranslationActuator> translation;
   std::optional<RotationActuator> rotation_actuator;
   std::optional<FileLoc> actuators_loc;
-  std::optional<FileLoc> deformable_loc;  // reserved key: rejected until implemented
+  std::optional<Deformable> deformable;   // an implicit deformable body (else rigid)
   FileLoc loc;
 };
 

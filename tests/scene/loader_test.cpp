@@ -247,7 +247,7 @@ bodies:
         - shape: {mesh: {file: assets/bird.obj}}
   - name: jelly
     shape: {sphere: {radius: 1}}
-    deformable: {stiffness: 100}
+    deformable: {thickness: 0.1, stiffness: 100}
 joints:
   - type: hinge
     bodies: [bird, crate]
@@ -384,7 +384,7 @@ TEST_F(scene_files, EveryKeyLoadsWithEveryValue) {
   EXPECT_NEAR(ra.keys[0].w(), std::cos(kPi / 12), kEps);  // 30 degrees about x
   EXPECT_NEAR(ra.keys[0].x(), std::sin(kPi / 12), kEps);
   EXPECT_NEAR(ra.keys[1].z(), 1.0, kEps);  // [0, 0, 0, 3] normalised
-  EXPECT_FALSE(bird.deformable_loc);
+  EXPECT_FALSE(bird.deformable);
 
   const Body& crate = m.bodies[2];
   EXPECT_EQ(crate.shape.kind, ShapeKind::kBox);
@@ -422,8 +422,10 @@ TEST_F(scene_files, EveryKeyLoadsWithEveryValue) {
   EXPECT_TRUE(toy.shape.children[1].shape.mesh.scale.isApprox(Vec3(1, 1, 1)));
 
   const Body& jelly = m.bodies[7];
-  ASSERT_TRUE(jelly.deformable_loc);
-  EXPECT_EQ(jelly.deformable_loc->line, LineOf(kFullScene, "deformable:"));
+  ASSERT_TRUE(jelly.deformable);
+  EXPECT_EQ(jelly.deformable->loc.line, LineOf(kFullScene, "deformable:"));
+  EXPECT_DOUBLE_EQ(jelly.deformable->thickness, 0.1);
+  EXPECT_DOUBLE_EQ(jelly.deformable->stiffness, 100);
 
   ASSERT_EQ(m.joints.size(), 3u);
   const Joint& hinge = m.joints[0];
@@ -449,28 +451,12 @@ TEST_F(scene_files, EveryKeyLoadsWithEveryValue) {
   EXPECT_FALSE(fixed.anchor);
 }
 
-TEST_F(scene_files, UnsupportedPartsAreRefusedAtTheirLines) {
+TEST_F(scene_files, EveryPartIsSupported) {
+  // Nothing of format v1 is refused any more: deformable bodies (the last) since issue 11.
   const LoadResult r = Load(kFullScene, /*check_supported=*/true, dir_.string());
-  EXPECT_FALSE(r.model);
-  const std::string text = kFullScene;
-  struct Expected {
-    int line;
-    std::string message;
-  };
-  // Joints are supported: only the deformable body is refused.
-  const std::vector<Expected> expected = {
-      {LineOf(text, "deformable:"),
-       "body 'jelly': deformable bodies are not supported yet (reserved for a later version of "
-       "the format)"},
-  };
-  ASSERT_EQ(r.diagnostics.Total(), static_cast<int>(expected.size())) << r.diagnostics.Format();
-  for (size_t i = 0; i < expected.size(); ++i) {
-    const Diagnostic& d = r.diagnostics.Items()[i];
-    EXPECT_EQ(d.loc.line, expected[i].line) << i << ": " << d.message;
-    EXPECT_EQ(d.message, expected[i].message);
-  }
-  // Columns: at the key for body parts. (Mesh shapes and visual meshes are supported.)
-  EXPECT_EQ(r.diagnostics.Items()[0].loc.col, 5);  // "    deformable:"
+  ASSERT_TRUE(r.model) << r.diagnostics.Format();
+  EXPECT_EQ(r.diagnostics.Total(), 0) << r.diagnostics.Format();
+  ASSERT_TRUE(r.model->bodies[7].deformable);
 }
 
 TEST_F(scene_files, SupportedSceneLoadsWithChecksOn) {

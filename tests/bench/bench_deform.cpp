@@ -1,0 +1,139 @@
+// PairPatch (lib/deform/contact.cpp) per call at a typical resting compression, d = 0.05 R (a
+// ball of R = 0.2 m, T = 0.1 m; boxes of 0.6 x 0.4 x 0.3 m with T = 0.1 m): the quadrature runs
+// once per physics substep for every deformable pair in contact.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "deform/contact.h"
+
+namespace {
+
+using namespace guidesim;
+using namespace guidesim::deform;
+
+constexpr double kR = 0.2, kT = 0.1, kK = 1e5, kD = 0.05 * kR;
+
+Flesh Ball() {
+  Flesh f;
+  f.core.kind = Core::Kind::kBall;
+  f.core.radius = kR - kT;
+  f.thickness = kT;
+  f.stiffness = kK;
+  f.damping = 0.5;
+  return f;
+}
+
+Flesh Box() {
+  Flesh f;
+  f.core.kind = Core::Kind::kBox;
+  f.core.half_size = Vec3(0.3, 0.2, 0.15) - Vec3::Constant(kT);
+  f.thickness = kT;
+  f.stiffness = kK;
+  f.damping = 0.5;
+  return f;
+}
+
+Motion At(const Vec3& x) {
+  Motion m;
+  m.origin = x;
+  m.com = x;
+  m.v = Vec3(0.1, -0.05, 0);
+  m.w = Vec3(0, 0, -0.5);
+  return m;
+}
+
+std::vector<SurfacePiece> Floor() {
+  SurfacePiece s;
+  s.kind = SurfacePiece::Kind::kPlane;
+  s.normal = Vec3::UnitY();
+  s.offset = 0;
+  return {s};
+}
+
+// The 6 faces of the box [-0.5, 0.5] x [-1, 0] x [-0.5, 0.5] (its top at y = 0).
+std::vector<SurfacePiece> BoxFaces() {
+  std::vector<SurfacePiece> out;
+  const Vec3 centre(0, -0.5, 0), half(0.5, 0.5, 0.5);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign = -1; sign <= 1; sign += 2) {
+      Vec3 n = Vec3::Zero();
+      n[axis] = sign;
+      const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      a[i] = half[i];
+      b[j] = half[j];
+      const Vec3 fc = centre + n * half[axis];
+      SurfacePiece s;
+      s.kind = SurfacePiece::Kind::kPolygon;
+      s.normal = n;
+      s.offset = n.dot(fc);
+      std::vector<Vec3> q = {fc - a - b, fc + a - b, fc + a + b, fc - a + b};
+      if (sign < 0) std::swap(q[1], q[3]);
+      s.polygon = q;
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+void Run(benchmark::State& state, const Flesh& a, const Motion& ma, const Partner& b) {
+  for (auto _ : state) {
+    Patch p = PairPatch(a, ma, b, Vec3::UnitY());
+    benchmark::DoNotOptimize(p);
+  }
+}
+
+void BM_SpherePlane(benchmark::State& state) {
+  const std::vector<SurfacePiece> floor = Floor();
+  Partner b;
+  b.pieces = &floor;
+  Run(state, Ball(), At(Vec3(0.1, kR - kD, 0.2)), b);
+}
+BENCHMARK(BM_SpherePlane);
+
+void BM_SphereSphere(benchmark::State& state) {
+  const Flesh other = Ball();
+  Partner b;
+  b.flesh = &other;
+  b.motion = At(Vec3(0.1, 0, 0.2));
+  Run(state, Ball(), At(Vec3(0.1, 2 * kR - kD, 0.2)), b);
+}
+BENCHMARK(BM_SphereSphere);
+
+void BM_BoxBox(benchmark::State& state) {
+  const Flesh other = Box();
+  Partner b;
+  b.flesh = &other;
+  b.motion = At(Vec3(0, 0, 0));
+  Run(state, Box(), At(Vec3(0.05, 2 * 0.2 - kD, 0.02)), b);
+}
+BENCHMARK(BM_BoxBox);
+
+void BM_BoxOnPlane(benchmark::State& state) {
+  const std::vector<SurfacePiece> floor = Floor();
+  Partner b;
+  b.pieces = &floor;
+  Run(state, Box(), At(Vec3(0.1, 0.2 - kD, 0.2)), b);
+}
+BENCHMARK(BM_BoxOnPlane);
+
+void BM_SphereOnBoxFaces(benchmark::State& state) {
+  const std::vector<SurfacePiece> faces = BoxFaces();
+  Partner b;
+  b.pieces = &faces;
+  Run(state, Ball(), At(Vec3(0.1, kR - kD, 0.2)), b);
+}
+BENCHMARK(BM_SphereOnBoxFaces);
+
+void BM_SphereOverBoxEdge(benchmark::State& state) {
+  const std::vector<SurfacePiece> faces = BoxFaces();
+  Partner b;
+  b.pieces = &faces;
+  Run(state, Ball(), At(Vec3(0.5, 0, 0.2) + (kR - kD) * Vec3(1, 1, 0).normalized()), b);
+}
+BENCHMARK(BM_SphereOverBoxEdge);
+
+}  // namespace
+
+BENCHMARK_MAIN();
