@@ -24,6 +24,7 @@
 #include "render/renderer.h"
 #include "shot/shot.h"
 #include "scene/loader.h"
+#include "sim/flesh.h"
 #include "sim/mass.h"
 #include "guidesim/version.h"
 
@@ -233,6 +234,16 @@ int RunSimulate(const SimulateArgs& args) {
                  "only the resumed steps): write it with a run of its own\n";
     return kExitUsage;
   }
+  if (args.resume && !args.contacts_csv.empty()) {
+    std::cerr << "guidesim simulate: error: --contacts-csv cannot go with --resume (the CSV "
+                 "would hold only the resumed steps): write it with a run of its own\n";
+    return kExitUsage;
+  }
+  if (!args.csv.empty() && args.csv == args.contacts_csv) {
+    std::cerr << "guidesim simulate: error: --csv and --contacts-csv name the same file '"
+              << args.csv << "'\n";
+    return kExitUsage;
+  }
   if (args.checkpoint_every_given && args.cache.empty()) {
     std::cerr << "guidesim simulate: error: --checkpoint-every needs --cache (the checkpoints "
                  "go into the cache)\n";
@@ -264,6 +275,7 @@ int RunSimulate(const SimulateArgs& args) {
   SimulateShotOptions o;
   o.scene_path = args.scene;
   o.csv = args.csv;
+  o.contacts_csv = args.contacts_csv;
   o.cache = args.cache;
   o.checkpoint_every = args.checkpoint_every;
   o.resume = args.resume;
@@ -306,6 +318,14 @@ int RunSimulate(const SimulateArgs& args) {
                   ? (", resumed at frame " + std::to_string(r.resumed_from)).c_str()
                   : "");
   if (!args.cache.empty()) std::printf("wrote the simulation cache %s\n", args.cache.c_str());
+  if (r.substeps_capped > 0) {
+    std::fflush(stdout);
+    std::fprintf(stderr,
+                 "guidesim simulate: warning: %lld timesteps needed more than %d substeps for a "
+                 "deformable impact (omega h > 0.5): they may gain energy; a smaller timestep or "
+                 "a softer stiffness avoids it\n",
+                 static_cast<long long>(r.substeps_capped), FleshContacts::kMaxSubsteps);
+  }
   if (args.profile) PrintProfile("simulate", profile);
   if (args.stats) {
     char line[256];

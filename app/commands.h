@@ -24,6 +24,7 @@ struct SimulateArgs {
   std::string scene;
   std::vector<std::string> assets;  // --assets folders, searched for mesh files
   std::string csv;
+  std::string contacts_csv;
   std::string cache;             // write the simulation cache (cache/cache.h)
   int checkpoint_every = 25;     // frames between the cache's State checkpoints; 0: none
   bool checkpoint_every_given = false;  // --checkpoint-every was on the command line

@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
                       "then the folders of GUIDESIM_ASSETS)")
       ->allow_extra_args(false);
   sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
+  sim_cmd->add_option("--contacts-csv", sim.contacts_csv,
+                      "Write the contacts CSV (one row per body pair in contact per timestep)");
   sim_cmd->add_option("--cache", sim.cache,
                       "Write a simulation cache: every frame's snapshot and a State checkpoint "
                       "every --checkpoint-every frames (docs/cache-format.md)");

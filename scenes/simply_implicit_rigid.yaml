@@ -2,9 +2,10 @@
 # set of toys, collides with each toy so that the toy falls to the floor, then goes away.
 # The ball is guided along its path by a translation actuator of limited power; its path and
 # speed change at each collision, and the sensor's compensation keeps it up against gravity.
-# Rigid for now; the implicit deformable model of the paper comes later.
+# The rigid version: every body rigid. scenes/simply_implicit.yaml is the paper's animation,
+# with the implicit deformable toys and ball.
 guidesim: 1
-name: simply_implicit
+name: simply_implicit_rigid
 duration: 20.0
 timestep: 0.02
 substeps: 10

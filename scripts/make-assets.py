@@ -116,6 +116,33 @@ def floor_grid(size, cells, amplitude):
     return v, f
 
 
+def bumpy_track(length, width, cells_x, cells_z):
+    """An open height field over [-length/2, length/2] x [-width/2, width/2], facing +Y:
+    rounded humps 0.06-0.14 m high across the track, on gentle ripples (the wheel's floor)."""
+    humps = [(-4.5, 0.08, 0.5), (-3.2, 0.12, 0.6), (-1.6, 0.06, 0.4), (2.2, 0.14, 0.7),
+             (3.6, 0.07, 0.45), (5.0, 0.1, 0.5)]
+    nx, nz = cells_x + 1, cells_z + 1
+    v = []
+    for i in range(nz):
+        for j in range(nx):
+            x = -length / 2 + length * j / cells_x
+            z = -width / 2 + width * i / cells_z
+            y = 0.012 * math.sin(2 * math.pi * x / 1.3) * math.cos(2 * math.pi * z / 3.0)
+            for c, h, half in humps:
+                if abs(x - c) < half:
+                    y += h * 0.5 * (1 + math.cos(math.pi * (x - c) / half))
+            v.append((x, y, z))
+    f = []
+    for i in range(cells_z):
+        for j in range(cells_x):
+            a = i * nx + j
+            b = a + 1
+            c = a + nx
+            d = c + 1
+            f += [(a, c, b), (b, c, d)]
+    return v, f
+
+
 def ramp(length, width, slope_deg):
     """A closed wedge: base on y = 0, centred in x and z, rising towards +x."""
     h = length * math.tan(math.radians(slope_deg))
@@ -402,6 +429,12 @@ def main():
           obj(v, f, "guidesim asset (scripts/make-assets.py): open 20 x 20 m floor, 40 x 40 "
                     "cells,\nbumps of a few cm, facing +Y; use on a static body with "
                     "collision: mesh"))
+
+    v, f = bumpy_track(14.0, 3.0, 280, 6)
+    write(os.path.join(out, "bumpy_track.obj"),
+          obj(v, f, "guidesim asset (scripts/make-assets.py): open 14 x 3 m track along X, "
+                    "humps of 6-14 cm\nacross it on gentle ripples, facing +Y; the wheel's "
+                    "floor (collision: mesh)"))
 
     v, f = ramp(4.0, 2.0, 25.0)
     check_outward("ramp", v, f)

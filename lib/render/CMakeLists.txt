@@ -3,5 +3,5 @@
 add_library(guidesim_render renderer.cpp camera.cpp overlay.cpp overlay_builder.cpp
   tessellate.cpp)
 target_link_libraries(guidesim_render
-  PUBLIC guidesim_scene guidesim_snapshot
+  PUBLIC guidesim_scene guidesim_snapshot guidesim_deform
   PRIVATE PkgConfig::OSMESA Threads::Threads guidesim_warnings)

@@ -22,6 +22,8 @@
 // Renderer per thread to render in parallel.
 #include "render/renderer.h"
 
+#include "deform/display.h"
+
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -442,6 +444,12 @@ Status OsMesaRenderer::BuildMeshes() {
         shape_status = Status::Error("visual mesh '" + visual.mesh.file +
                                      "' has no triangles (its file was not loaded)");
       }
+    } else if (body.deformable) {
+      // The rest surface of the flesh (a rounded box for a box): the very mesh the frames
+      // deform (FrameSnapshot::meshes), so a body that starts or stops touching never pops.
+      const deform::Flesh flesh = deform::FleshOf(body.shape, *body.deformable);
+      render::AppendTriMesh(deform::MakeDisplayMesh(flesh, deform::kSceneDisplayDetail).rest,
+                            Quat::Identity(), Vec3::Zero(), params, &mesh);
     } else {
       shape_status = render::AppendShape(body.shape, Quat::Identity(), Vec3::Zero(),
                                          centre_in_body, params, &mesh, &part.infinite);

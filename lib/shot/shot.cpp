@@ -439,6 +439,11 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     csv.emplace(o.csv);
     if (Status s = csv->Open(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
+  std::optional<AtomicFile> contacts_csv;
+  if (!o.contacts_csv.empty()) {
+    contacts_csv.emplace(o.contacts_csv);
+    if (Status s = contacts_csv->Open(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
   // The cache, and where the simulation starts: t = 0, or the checkpoint --resume found.
   std::optional<World> world;
   std::optional<FrameSampler> sampler;
@@ -478,16 +483,26 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   sampler->SetProfile(o.profile);
   std::string rows;
   Status write_status;
+  std::string contact_rows;
   auto flush_rows = [&]() {
-    if (!csv) return true;
-    const bool ok = std::fwrite(rows.data(), 1, rows.size(), csv->file()) == rows.size();
+    bool ok = true;
+    if (csv) ok = std::fwrite(rows.data(), 1, rows.size(), csv->file()) == rows.size();
+    if (contacts_csv) {
+      ok = std::fwrite(contact_rows.data(), 1, contact_rows.size(), contacts_csv->file()) ==
+               contact_rows.size() && ok;
+    }
     rows.clear();
+    contact_rows.clear();
     return ok;
   };
   if (csv) {
     rows = TelemetryHeader();
     rows += '\n';
     AppendTelemetryRows(*world, &rows);
+  }
+  if (contacts_csv) {
+    contact_rows = ContactsHeader();
+    contact_rows += '\n';
   }
   const std::int64_t start_step = world->state().step;
   Progress progress(static_cast<long>(result.steps), "steps", o.progress);
@@ -499,11 +514,13 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   // After every timestep: telemetry, a checkpoint every checkpoint_every frames.
   auto after_step = [&]() {
     progress.Update(static_cast<long>(world->state().step));
-    if (csv) {
+    if (csv || contacts_csv) {
       PhaseTimer timer(o.profile, Phase::kWrite);
-      AppendTelemetryRows(*world, &rows);
-      if (rows.size() > (1u << 20) && !flush_rows()) {
-        write_status = Status::Error("cannot write '" + o.csv + "': " + std::strerror(errno));
+      if (csv) AppendTelemetryRows(*world, &rows);
+      if (contacts_csv) AppendContactRows(*world, &contact_rows);
+      if (rows.size() + contact_rows.size() > (1u << 20) && !flush_rows()) {
+        write_status = Status::Error("cannot write '" + (csv ? o.csv : o.contacts_csv) +
+                                     "': " + std::strerror(errno));
         return false;
       }
     }
@@ -539,6 +556,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   result.contacts_max = world->state().contacts_max;
   if (const int sig = stop_signal(); sig != 0) {
     csv.reset();  // removes the temporary file: no partial CSV is left
+    contacts_csv.reset();
     result.exit = ShotExit::kInterrupted;
     result.signal = sig;
     return result;
@@ -549,22 +567,33 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     result.exit = ShotExit::kFailure;
     result.world_failed = true;
     result.error = world->failure();
-    if (csv) {
-      const bool written = flush_rows() && csv->Commit().ok();
-      result.note = written ? "'" + o.csv + "' holds the steps before it"
-                            : "'" + o.csv + "' could not be written either";
+    if (csv || contacts_csv) {
+      const std::string names = csv && contacts_csv ? "'" + o.csv + "' and '" + o.contacts_csv + "'"
+                                : csv             ? "'" + o.csv + "'"
+                                                  : "'" + o.contacts_csv + "'";
+      const bool written = flush_rows() && (!csv || csv->Commit().ok()) &&
+                           (!contacts_csv || contacts_csv->Commit().ok());
+      result.note = written ? names + " hold the steps before it"
+                            : names + " could not be written either";
     }
     return result;
   }
   if (cache.is_open()) {
     if (Status s = cache.Finish(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
-  if (csv) {
+  if (csv || contacts_csv) {
     if (!flush_rows()) {
-      return Fail(ShotExit::kFailure, "cannot write '" + o.csv + "': " + std::strerror(errno));
+      return Fail(ShotExit::kFailure, "cannot write '" + (csv ? o.csv : o.contacts_csv) +
+                                          "': " + std::strerror(errno));
     }
-    if (Status s = csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+    if (csv) {
+      if (Status s = csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+    }
+    if (contacts_csv) {
+      if (Status s = contacts_csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+    }
   }
+  result.substeps_capped = world->substeps_capped();
   return result;
 }
 

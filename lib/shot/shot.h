@@ -53,6 +53,8 @@ struct ShotResult {
   std::int64_t steps_done = 0;   // done by this run (without the ones a resume skipped)
   double time = 0;               // simulated time reached (unit: s)
   int contacts_max = 0;
+  // Timesteps whose deformable impacts wanted more than the most substeps (World::substeps_capped).
+  std::int64_t substeps_capped = 0;
   bool world_failed = false;     // kFailure: the guard stopped the world (error says why)
   std::int64_t resumed_from = -1;  // --resume: the frame of the checkpoint it started from
 };
@@ -79,6 +81,7 @@ ShotResult RenderShot(const Model& model, const RenderShotOptions& options);
 struct SimulateShotOptions {
   std::string scene_path;        // its bytes go into the cache's scene hash
   std::string csv;               // telemetry CSV ("" none)
+  std::string contacts_csv;      // contacts CSV ("" none)
   std::string cache;             // simulation cache ("" none)
   int checkpoint_every = 25;     // frames between the cache's checkpoints
   bool resume = false;           // continue the cache from its last checkpoint

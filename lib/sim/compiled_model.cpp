@@ -77,15 +77,53 @@ std::vector<RigidInfo> MakeInfo(const Model& model) {
 
 }  // namespace
 
+Model CoreModel(const Model& model) {
+  Model out = model;
+  for (Body& body : out.bodies) {
+    if (!body.deformable) continue;
+    const double T = body.deformable->thickness;
+    Shape& s = body.shape;
+    switch (s.kind) {
+      case ShapeKind::kSphere:
+      case ShapeKind::kCapsule:
+        s.radius -= T;
+        break;
+      case ShapeKind::kBox:
+        s.size -= Vec3::Constant(2 * T);
+        break;
+      case ShapeKind::kCylinder:
+        s.radius -= T;
+        s.length -= 2 * T;
+        break;
+      default:
+        break;  // the loader allows no other shape
+    }
+  }
+  return out;
+}
+
 CompiledModel::CompiledModel(const Model& m)
     : model(m),
       h(m.timestep / m.substeps),
       info(MakeInfo(m)),
-      collision(m),
+      core_model(CoreModel(m)),
+      collision(core_model),
       joints(m, InitialPoses(m, info)) {
   const size_t n = m.bodies.size();
   paths.resize(n);
   rotation_paths.resize(n);
+  flesh.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Body& body = m.bodies[i];
+    if (!body.deformable) continue;
+    FleshInfo f;
+    f.flesh = deform::FleshOf(body.shape, *body.deformable);
+    f.display = deform::MakeDisplayMesh(f.flesh, deform::kSceneDisplayDetail);
+    f.bulge.ratio = body.deformable->bulge;
+    f.bulge.width = body.deformable->bulge_width;
+    flesh[i] = std::move(f);
+    has_flesh = true;
+  }
   for (size_t i = 0; i < n; ++i) {
     const Body& body = m.bodies[i];
     friction.push_back(body.friction);

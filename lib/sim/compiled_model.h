@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "collision/collision.h"
+#include "deform/contact.h"
+#include "deform/display.h"
 #include "math/spline.h"
 #include "math/types.h"
 #include "scene/model.h"
@@ -28,6 +30,18 @@ struct RigidInfo {
   double spawn_time = 0;         // (unit: s)
 };
 
+// What never changes for a deformable body (Body::deformable): its flesh and display mesh.
+struct FleshInfo {
+  deform::Flesh flesh;
+  deform::DisplayMesh display;   // the rest mesh and its vertices' core rays
+  deform::BulgeOptions bulge;
+};
+
+// The Model as collision detection sees it: every deformable body's shape is its core (the
+// shape shrunk by its flesh's thickness), so the contacts found are between cores, and the
+// flesh lies within their margins (see World::DetectContacts).
+Model CoreModel(const Model& model);
+
 struct CompiledModel {
   // `model` must outlive this.
   explicit CompiledModel(const Model& model);
@@ -40,7 +54,10 @@ struct CompiledModel {
   std::vector<double> friction, restitution;  // per body
   std::vector<std::optional<CardinalSpline>> paths;      // per body, translation actuator
   std::vector<std::optional<QuatSpline>> rotation_paths;  // per body, rotation actuator
-  // Collision geometry (FCL objects, mesh BVHs); joined bodies are ignored pairs. Its
+  std::vector<std::optional<FleshInfo>> flesh;  // per body: set for deformable bodies
+  bool has_flesh = false;        // some body is deformable
+  Model core_model;              // the Model with cores for shapes (CoreModel)
+  // Collision geometry of core_model (FCL objects, mesh BVHs); joined bodies are ignored pairs. Its
   // queries reuse scratch buffers of their own, which hold nothing between timesteps.
   CollisionWorld collision;
   JointSolver joints;            // anchors, axes and limits from the poses at t = 0

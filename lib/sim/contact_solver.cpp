@@ -6,20 +6,6 @@
 namespace guidesim {
 namespace {
 
-// Inverse effective mass of body `b` for an impulse along unit n at offset r:
-// 1/m + (r x n)^T I^-1 (r x n).
-double InverseMassAlong(const SolverBody& b, const Vec3& r, const Vec3& n) {
-  if (b.inv_mass == 0) return 0;
-  const Vec3 rn = r.cross(n);
-  return b.inv_mass + rn.dot(b.inv_inertia * rn);
-}
-
-double EffectiveMass(const SolverBody& a, const Vec3& ra, const SolverBody& b, const Vec3& rb,
-                     const Vec3& n) {
-  const double k = InverseMassAlong(a, ra, n) + InverseMassAlong(b, rb, n);
-  return k > 0 ? 1.0 / k : 0.0;
-}
-
 constexpr double kWarmStartMatch = 0.02;  // material points this close are the same (unit: m)
 
 // The soft step's coefficients of a contact's spring over a substep h. Box2D's rule: the

@@ -81,7 +81,15 @@ void FrameSampler::MakeSnapshot(std::int64_t frame, const std::vector<BodyState>
     if (c.separation > kShownContactSeparation) continue;
     out->contacts.push_back({0.5 * (c.point_a + c.point_b), c.normal});
   }
-  out->meshes.clear();  // rigid bodies only, so far
+  // Deformable pairs touch through their flesh while their cores stay apart: their mark is
+  // the centre of pressure of the contact surface.
+  for (const FleshPair& p : world_.flesh_pairs()) {
+    if (!p.patch.touching) continue;
+    const Vec3 n = p.a < p.b ? Vec3(-p.patch.normal) : p.patch.normal;  // first to second body
+    out->contacts.push_back({p.patch.centre_of_pressure, n});
+  }
+  // The deformed surfaces, at the frame's own (interpolated) poses.
+  world_.FleshMeshes(out->poses, &out->meshes);
 }
 
 bool FrameSampler::Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,

@@ -34,6 +34,21 @@ inline void ApplyAngularImpulse(SolverBody& a, SolverBody& b, const Vec3& L) {
   if (b.inv_mass > 0) b.w += b.inv_inertia * L;
 }
 
+// Inverse effective mass of body b for an impulse along unit n at offset r:
+// 1/m + (r x n)^T I^-1 (r x n) (0 for a static or inactive body).
+inline double InverseMassAlong(const SolverBody& b, const Vec3& r, const Vec3& n) {
+  if (b.inv_mass == 0) return 0;
+  const Vec3 rn = r.cross(n);
+  return b.inv_mass + rn.dot(b.inv_inertia * rn);
+}
+
+// The effective mass of the pair (a at ra, b at rb) along unit n (kg; 0 if neither moves).
+inline double EffectiveMass(const SolverBody& a, const Vec3& ra, const SolverBody& b,
+                            const Vec3& rb, const Vec3& n) {
+  const double k = InverseMassAlong(a, ra, n) + InverseMassAlong(b, rb, n);
+  return k > 0 ? 1.0 / k : 0.0;
+}
+
 // The velocity of b's point at rb relative to a's point at ra (m/s).
 inline Vec3 RelativeVelocity(const SolverBody& a, const Vec3& ra, const SolverBody& b,
                              const Vec3& rb) {

@@ -88,6 +88,7 @@ void EncodeState(const State& s, std::string* out) {
     w.F64(j.cone_impulse);
   }
   w.I64(s.contacts_max);
+  w.I64(s.substeps_last);
   w.String(s.failure);
 }
 
@@ -171,8 +172,14 @@ Status DecodeState(std::string_view bytes, const Model& model, State* out) {
     j.cone_impulse = r.F64();
   }
   s.contacts_max = static_cast<int>(r.I64());
+  const std::int64_t substeps_last = r.I64();
   s.failure = r.String(kMaxFailureBytes);
   if (!r.ok() || !r.AtEnd()) return Status::Error("simulation state is damaged (bad length)");
+  if (substeps_last < 0 || substeps_last > FleshContacts::kMaxSubsteps) {
+    return Status::Error("simulation state is damaged (" + std::to_string(substeps_last) +
+                         " substeps in its last timestep)");
+  }
+  s.substeps_last = static_cast<int>(substeps_last);
   for (size_t i = 0; i < n; ++i) {
     if (s.guidance[i].has_translation != model.bodies[i].translation.has_value() ||
         s.guidance[i].has_rotation != model.bodies[i].rotation_actuator.has_value()) {

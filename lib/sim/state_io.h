@@ -13,7 +13,7 @@
 namespace guidesim {
 
 // Bumped whenever State gains, loses or changes a field.
-inline constexpr std::uint32_t kStateFormatVersion = 1;
+inline constexpr std::uint32_t kStateFormatVersion = 2;  // 2: State::substeps_last
 
 // Appends the bytes of `state` to *out.
 void EncodeState(const State& state, std::string* out);

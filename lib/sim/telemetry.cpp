@@ -1,12 +1,45 @@
 #include "sim/telemetry.h"
 
 #include <charconv>
+#include <string>
+#include <vector>
 
 namespace guidesim {
 
 const char* TelemetryHeader() {
   return "time,body,px,py,pz,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,target_u,tx,ty,tz,path_dist,fx,fy,"
          "fz,f_sat,ext_fx,ext_fy,ext_fz,target_ru,rot_err,mx,my,mz,m_sat";
+}
+
+const char* ContactsHeader() {
+  return "time,body_a,body_b,kind,fn,fx,fy,fz,tx,ty,tz,depth_a,depth_b,area,cop_x,cop_y,cop_z,"
+         "nx,ny,nz,substeps";
+}
+
+void AppendContactRows(const World& world, std::string* out) {
+  std::vector<World::ContactReport> reports;
+  world.ContactReports(&reports);
+  const Model& model = world.model();
+  for (const World::ContactReport& r : reports) {
+    AppendNumber(world.state().time, out);
+    *out += ',';
+    *out += model.bodies[static_cast<size_t>(r.body_a)].name;
+    *out += ',';
+    *out += model.bodies[static_cast<size_t>(r.body_b)].name;
+    *out += r.kind == World::ContactReport::Kind::kRigid        ? ",rigid"
+            : r.kind == World::ContactReport::Kind::kDeformable ? ",deformable"
+                                                                 : ",core";
+    for (double v : {r.force.dot(r.normal), r.force.x(), r.force.y(), r.force.z(), r.torque.x(),
+                     r.torque.y(), r.torque.z(), r.depth_a, r.depth_b, r.area,
+                     r.centre_of_pressure.x(), r.centre_of_pressure.y(), r.centre_of_pressure.z(),
+                     r.normal.x(), r.normal.y(), r.normal.z()}) {
+      *out += ',';
+      AppendNumber(v, out);
+    }
+    *out += ',';
+    *out += std::to_string(world.substeps());
+    *out += '\n';
+  }
 }
 
 void AppendNumber(double value, std::string* out) {

@@ -13,6 +13,13 @@ const char* TelemetryHeader();
 // Appends the rows of every body for the world's current state to *out.
 void AppendTelemetryRows(const World& world, std::string* out);
 
+// The contacts CSV (simulate --contacts-csv; issue 11): one row per body pair in contact per
+// control timestep, from its last substep (World::ContactReports). Forces in N on body_a,
+// torques in N m on body_a about its centre of mass, depths in m, area in m^2, the centre of
+// pressure in world m, the normal into body_a, substeps the count of that timestep.
+const char* ContactsHeader();
+void AppendContactRows(const World& world, std::string* out);
+
 // The shortest decimal text that reads back to exactly `value` (std::to_chars).
 void AppendNumber(double value, std::string* out);
 

@@ -5,6 +5,7 @@
 #include "control/actuator.h"
 #include "control/target.h"
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace guidesim {
@@ -23,7 +24,7 @@ constexpr double kTouching = 1e-3;
 
 }  // namespace
 
-World::World(const Model& model) : compiled_(model) {
+World::World(const Model& model) : compiled_(model), flesh_(compiled_) {
   state_.bodies.reserve(model.bodies.size());
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     const Body& body = model.bodies[i];
@@ -49,7 +50,8 @@ World::World(const Model& model) : compiled_(model) {
   Guide();  // the actuator forces of the first timestep
 }
 
-World::World(const Model& model, State state) : compiled_(model), state_(std::move(state)) {
+World::World(const Model& model, State state)
+    : compiled_(model), state_(std::move(state)), flesh_(compiled_) {
   Init();
 }
 
@@ -58,9 +60,12 @@ void World::Init() {
   poses_.resize(n);
   touching_.assign(n, 0);
   query_.margins.resize(n);
+  motion_margins_.resize(n);
   query_.pairs_per_shape = kPairsPerShape;
   query_.active.resize(n);
   solver_bodies_.resize(n);
+  n_ = compiled_.model.substeps;
+  h_ = compiled_.h;
 }
 
 namespace {
@@ -116,20 +121,45 @@ void World::Step(const SubstepObserver& observer) {
   started_ = true;
   DetectContacts();
   if (failed()) return;
-  for (int k = 0; k < compiled_.model.substeps; ++k) {
+  // A new substep length h' (a deformable impact's, DetectContacts): symplectic Euler keeps
+  // its velocities half a kick behind the positions, v = v_true - (h/2) a, so they are moved
+  // to the new length's, v += (h - h')/2 a, with the gravity and the flesh's pressure at the
+  // timestep start. Without it, its shadow energy, H + (h/2m) p.F, would jump by that much at
+  // every change in mid-contact: several percent of a bounce's energy.
+  const int n_last = state_.substeps_last > 0 ? state_.substeps_last : compiled_.model.substeps;
+  if (n_ != n_last) {
+    const double dh = 0.5 * (compiled_.model.timestep / n_last - h_);
+    LoadSolverBodies();
+    for (SolverBody& b : solver_bodies_) {
+      if (b.inv_mass > 0) b.v += dh * compiled_.model.gravity;
+    }
+    flesh_.Impulse(&solver_bodies_, dh);
+    StoreSolverBodies();
+  }
+  // The actuator forces of the state are for the scene's substep count (Guide); a timestep
+  // that takes more for a deformable impact gets its forces from the same law for the count
+  // it uses (the law's (n + 1) / 2n factor, eqs 3, 6, 7), from its corrected velocities.
+  if (n_ != compiled_.model.substeps || n_ != n_last) {
+    for (size_t i = 0; i < state_.guidance.size(); ++i) {
+      const GuidanceState& g = state_.guidance[i];
+      if ((g.has_translation || g.has_rotation) && state_.bodies[i].active) Actuate(i, n_);
+    }
+  }
+  for (int k = 0; k < n_; ++k) {
     if (observer) {
       before_ = state_.bodies;
       const double time_before = state_.time;
-      Substep();
+      Substep(k);
       if (!CheckHealth()) return;  // the observer never sees a broken state
       observer(before_, time_before, state_);
     } else {
-      Substep();
+      Substep(k);
       if (!CheckHealth()) return;
     }
   }
   solver_.SaveImpulses(&state_.contact_impulses);  // they warm-start the next timestep
   ++state_.step;
+  state_.substeps_last = compiled_.has_flesh ? n_ : 0;
   {
     PhaseTimer timer(profile_, Phase::kGuide);
     Guide();  // sense, target and actuate for the next timestep
@@ -175,12 +205,17 @@ void World::Guide() {
     touching_[static_cast<size_t>(c.body_a)] = 1;
     touching_[static_cast<size_t>(c.body_b)] = 1;
   }
+  for (const FleshPair& p : flesh_.pairs()) {  // flesh contacts: cores apart, flesh pressed
+    if (!p.patch.touching) continue;
+    touching_[static_cast<size_t>(p.a)] = 1;
+    touching_[static_cast<size_t>(p.b)] = 1;
+  }
   for (size_t i = 0; i < state_.guidance.size(); ++i) {
     GuidanceState& g = state_.guidance[i];
     if (!(g.has_translation || g.has_rotation) || !state_.bodies[i].active) continue;
     Sense(i);
     Target(i);
-    Actuate(i);
+    Actuate(i, compiled_.model.substeps);
   }
 }
 
@@ -227,7 +262,7 @@ void World::Sense(size_t i) {
   GuidanceState& g = state_.guidance[i];
   if (!g.predicted) return;
   const double dt = compiled_.model.timestep;
-  const int n = compiled_.model.substeps;
+  const int n = n_;  // the substeps of the timestep the prediction was made for
   const double beta = dt / (kSensorTime + dt);
   if (g.has_translation && !g.translation_settled) {
     const Vec3 raw = EstimateExternalForce(compiled_.info[i].mass, state_.bodies[i].x, g.predicted_x, dt, n);
@@ -274,11 +309,10 @@ void World::Target(size_t i) {
 // Actuators (section 4): the law's force and torque (eqs 3, 6, 7, matched to the integrator),
 // plus the opposite of the sensed external action when `compensate`, clamped to the
 // actuator's power (|F| <= max_force, |M| <= max_torque); then the pose they alone would give.
-void World::Actuate(size_t i) {
+void World::Actuate(size_t i, int n) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = compiled_.model.bodies[i];
   const double dt = compiled_.model.timestep;
-  const int n = compiled_.model.substeps;
   if (g.has_translation) {
     const TranslationActuator& ta = *body.translation;
     const BodyState& b = state_.bodies[i];
@@ -317,6 +351,9 @@ void World::DetectContacts() {
     query_.margins[i] = compiled_.info[i].is_static
                             ? 0.0
                             : (b.v.norm() + b.w.norm() * compiled_.info[i].bounding_radius) * dt + drift;
+    // A deformable body is its core to collision detection: its flesh is part of its margin.
+    motion_margins_[i] = query_.margins[i];
+    if (compiled_.flesh[i]) query_.margins[i] += compiled_.flesh[i]->flesh.thickness;
   }
   contacts_.clear();
   if (const Status s = compiled_.collision.FindContacts(poses_, query_, &contacts_); !s.ok()) {
@@ -326,6 +363,15 @@ void World::DetectContacts() {
     return;
   }
   LoadSolverBodies();
+  n_ = compiled_.model.substeps;
+  if (compiled_.has_flesh) {
+    flesh_.Find(contacts_, solver_bodies_, motion_margins_);
+    bool capped = false;
+    const int last = state_.substeps_last > 0 ? state_.substeps_last : compiled_.model.substeps;
+    n_ = flesh_.ChooseSubsteps(solver_bodies_, compiled_.model.substeps, last, dt, &capped);
+    if (capped) ++substeps_capped_;
+  }
+  h_ = n_ == compiled_.model.substeps ? compiled_.h : dt / n_;
   const std::vector<ContactSoftness>* softness = nullptr;
   if (softness_fn_) {
     softness_.clear();
@@ -333,7 +379,7 @@ void World::DetectContacts() {
     softness = &softness_;
   }
   solver_.Prepare(contacts_, solver_bodies_, compiled_.friction, compiled_.restitution,
-                  state_.contact_impulses, compiled_.h, softness);
+                  state_.contact_impulses, h_, softness);
 }
 
 // Bodies whose spawn_time has come appear, at the first substep boundary at or after it,
@@ -393,9 +439,14 @@ void World::StoreSolverBodies() {
 //   relax:     one sweep of joints and contacts without the bias, then restitution for the
 //              impacts of this substep.
 // A body without contacts or joints moves exactly as the free integrator says.
-void World::Substep() {
+void World::Substep(int k) {
   LoadSolverBodies();
-  const bool constrained = !solver_.contacts().empty() || !compiled_.joints.empty();
+  const bool constrained =
+      !solver_.contacts().empty() || !compiled_.joints.empty() || !flesh_.empty();
+  if (!flesh_.empty()) {
+    PhaseTimer timer(profile_, Phase::kSolve);
+    flesh_.Kick(&solver_bodies_, h_);  // the pressure at the substep start, explicit
+  }
   {
     PhaseTimer timer(profile_, Phase::kIntegrate);
     ApplyForces();
@@ -422,14 +473,15 @@ void World::Substep() {
   ++state_.substep;
   // From the count, never accumulated. Dividing by the substep rate (an exact integer for
   // the usual timesteps) gives the correctly rounded time, so 0.22 s reads "0.22".
-  state_.time = static_cast<double>(state_.substep) /
-                (compiled_.model.substeps / compiled_.model.timestep);
+  // The count is the timestep's: step n + k + 1 of n substeps per timestep (the total substep
+  // count itself when n never changes).
+  state_.time = static_cast<double>(state_.step * n_ + k + 1) / (n_ / compiled_.model.timestep);
   SpawnBodies();
 }
 
 // Gravity, damping, and the actuator force and torque held over the timestep.
 void World::ApplyForces() {
-  const double h = compiled_.h;
+  const double h = h_;
   for (size_t i = 0; i < solver_bodies_.size(); ++i) {
     SolverBody& b = solver_bodies_[i];
     if (b.inv_mass == 0) continue;
@@ -449,9 +501,10 @@ void World::ApplyForces() {
 // (the paper's displacement constraints), or without it (the relax sweep).
 void World::SolveConstraints(bool use_bias) {
   if (!compiled_.joints.empty()) {
-    compiled_.joints.Solve(&solver_bodies_, compiled_.h, use_bias, &state_.joint_impulses);
+    compiled_.joints.Solve(&solver_bodies_, h_, use_bias, &state_.joint_impulses);
   }
-  solver_.Solve(&solver_bodies_, compiled_.h, use_bias);
+  solver_.Solve(&solver_bodies_, h_, use_bias);
+  if (!flesh_.empty()) flesh_.SolveFriction(&solver_bodies_);
 }
 
 // Positions and orientations from the solved velocities over h (and, when constraints are
@@ -460,7 +513,7 @@ void World::Integrate(bool constrained) {
   for (size_t i = 0; i < solver_bodies_.size(); ++i) {
     SolverBody& b = solver_bodies_[i];
     if (b.inv_mass == 0) continue;
-    b.x += compiled_.h * b.v;
+    b.x += h_ * b.v;
     IntegrateAngular(i, b);
     if (constrained) UpdateInverseInertia(i);
   }
@@ -475,7 +528,7 @@ void World::Integrate(bool constrained) {
 void World::IntegrateAngular(size_t i, SolverBody& b) const {
   const RigidInfo& info = compiled_.info[i];
   if (info.isotropic) {
-    b.q = (QuatFromRotationVector(b.w * compiled_.h) * b.q).normalized();
+    b.q = (QuatFromRotationVector(b.w * h_) * b.q).normalized();
     return;
   }
   Quat world_from_principal = b.q * info.body_from_principal;
@@ -487,14 +540,134 @@ void World::IntegrateAngular(size_t i, SolverBody& b) const {
     world_from_principal = world_from_principal * r;
     L = r.conjugate() * L;
   };
-  rotate_about(0, 0.5 * compiled_.h);
-  rotate_about(1, 0.5 * compiled_.h);
-  rotate_about(2, compiled_.h);
-  rotate_about(1, 0.5 * compiled_.h);
-  rotate_about(0, 0.5 * compiled_.h);
+  rotate_about(0, 0.5 * h_);
+  rotate_about(1, 0.5 * h_);
+  rotate_about(2, h_);
+  rotate_about(1, 0.5 * h_);
+  rotate_about(0, 0.5 * h_);
   world_from_principal.normalize();
   b.q = (world_from_principal * info.body_from_principal.conjugate()).normalized();
   b.w = world_from_principal * L.cwiseQuotient(J);
+}
+
+}  // namespace guidesim
+
+namespace guidesim {
+
+void World::ContactReports(std::vector<ContactReport>* out) const {
+  out->clear();
+  // The contact solver's last substep, by body pair (its contacts are in contacts_ order).
+  struct Rigid {
+    int a, b;
+    Vec3 force{0, 0, 0}, torque{0, 0, 0}, weighted{0, 0, 0}, normal{0, 0, 0};
+    double pushed = 0, overlap = 0;
+  };
+  std::vector<Rigid> rigid;
+  const std::vector<SolverContact>& sc = solver_.contacts();
+  for (size_t k = 0; k < sc.size(); ++k) {
+    const SolverContact& c = sc[k];
+    if (rigid.empty() || rigid.back().a != c.a || rigid.back().b != c.b) rigid.push_back({c.a, c.b});
+    Rigid& r = rigid.back();
+    // The impulse on b over the substep; a gets the opposite (ApplyImpulse).
+    const Vec3 P = c.lambda_n * c.n + c.lambda_t1 * c.t1 + c.lambda_t2 * c.t2;
+    r.force -= P / h_;
+    r.torque -= c.ra.cross(P) / h_;
+    r.pushed += c.lambda_n;
+    r.weighted += c.lambda_n * (solver_bodies_[static_cast<size_t>(c.a)].x + c.ra);
+    r.normal -= c.lambda_n * c.n;
+    if (k < contacts_.size()) r.overlap = std::max(r.overlap, -contacts_[k].separation);
+  }
+  size_t next_rigid = 0;
+  auto emit_rigid_before = [&](int a, int b) {
+    for (; next_rigid < rigid.size() &&
+           (rigid[next_rigid].a < a || (rigid[next_rigid].a == a && rigid[next_rigid].b < b));
+         ++next_rigid) {
+      const Rigid& r = rigid[next_rigid];
+      if (!(r.pushed > 0)) continue;
+      ContactReport& rep = out->emplace_back();
+      rep.body_a = r.a;
+      rep.body_b = r.b;
+      rep.kind = ContactReport::Kind::kRigid;
+      rep.force = r.force;
+      rep.torque = r.torque;
+      rep.depth_a = rep.depth_b = std::max(0.0, r.overlap);
+      rep.centre_of_pressure = r.weighted / r.pushed;
+      rep.normal = r.normal.normalized();
+    }
+  };
+  for (const FleshPair& p : flesh_.pairs()) {
+    const int a = std::min(p.a, p.b), b = std::max(p.a, p.b);
+    emit_rigid_before(a, b);
+    const Rigid* core = nullptr;
+    if (next_rigid < rigid.size() && rigid[next_rigid].a == a && rigid[next_rigid].b == b) {
+      if (rigid[next_rigid].pushed > 0) core = &rigid[next_rigid];
+      ++next_rigid;
+    }
+    if (!p.patch.touching && !core) continue;
+    ContactReport& rep = out->emplace_back();
+    rep.body_a = a;
+    rep.body_b = b;
+    rep.kind = core ? ContactReport::Kind::kCore : ContactReport::Kind::kDeformable;
+    const deform::Patch& s = p.patch;
+    const bool same = p.a == a;  // the quadrature's body is body_a
+    rep.force = same ? s.force : Vec3(-s.force);
+    rep.torque = same ? s.torque_a : s.torque_b;
+    rep.depth_a = same ? s.depth_a : s.depth_b;
+    rep.depth_b = same ? s.depth_b : s.depth_a;
+    rep.area = s.area;
+    rep.centre_of_pressure = s.centre_of_pressure;
+    rep.normal = same ? s.normal : Vec3(-s.normal);
+    if (core) {
+      rep.force += core->force;
+      rep.torque += core->torque;
+      if (!s.touching) {
+        rep.centre_of_pressure = core->weighted / core->pushed;
+        rep.normal = core->normal.normalized();
+      }
+    }
+  }
+  emit_rigid_before(std::numeric_limits<int>::max(), 0);
+}
+
+void World::FleshMeshes(const std::vector<BodyPose>& poses, std::vector<BodyMesh>* out) {
+  out->clear();
+  if (!compiled_.has_flesh) return;
+  auto motion_of = [&](size_t j) {
+    deform::Motion m;
+    m.rotation = poses[j].rotation.normalized().toRotationMatrix();
+    m.origin = poses[j].position;
+    m.com = m.origin + m.rotation * compiled_.info[j].com_local;
+    return m;
+  };
+  const std::vector<FleshPair>& pairs = flesh_.pairs();
+  frame_pieces_.resize(pairs.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const std::optional<FleshInfo>& fi = compiled_.flesh[i];
+    if (!fi || !poses[i].visible) continue;
+    const deform::Motion ma = motion_of(i);
+    const double reach = deform::BoundingRadius(fi->flesh);
+    frame_partners_.clear();
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const FleshPair& p = pairs[k];
+      if (p.a != static_cast<int>(i) && p.b != static_cast<int>(i)) continue;
+      const size_t j = static_cast<size_t>(p.a == static_cast<int>(i) ? p.b : p.a);
+      deform::Partner& partner = frame_partners_.emplace_back();
+      partner.motion = motion_of(j);
+      if (compiled_.flesh[j]) {
+        partner.flesh = &compiled_.flesh[j]->flesh;
+      } else {
+        CollisionPose pose{poses[j].position, poses[j].rotation};
+        compiled_.collision.SurfaceNear(static_cast<int>(j), pose,
+                                        ma.origin - Vec3::Constant(reach),
+                                        ma.origin + Vec3::Constant(reach), &frame_pieces_[k]);
+        partner.pieces = &frame_pieces_[k];
+      }
+    }
+    if (frame_partners_.empty()) continue;  // at rest: the renderer draws the rest mesh
+    BodyMesh& m = out->emplace_back();
+    m.body = static_cast<int>(i);
+    deform::DeformMesh(fi->display, fi->flesh, ma, frame_partners_, fi->bulge, &m.mesh);
+  }
 }
 
 }  // namespace guidesim

@@ -12,8 +12,11 @@
 #include "scene/model.h"
 #include "sim/compiled_model.h"
 #include "sim/contact_solver.h"
+#include "sim/flesh.h"
 #include "sim/joint_solver.h"
 #include "core/profile.h"
+#include "math/pose.h"
+#include "snapshot/snapshot.h"
 
 namespace guidesim {
 
@@ -64,6 +67,9 @@ struct State {
   std::vector<ContactImpulse> contact_impulses;
   std::vector<JointImpulse> joint_impulses;  // one per Model::joints entry
   int contacts_max = 0;          // most contact points pushing in one substep so far
+  // The substeps of the last timestep when the scene has deformable bodies (0: none yet, or
+  // a rigid scene, whose count never changes): see World::Step.
+  int substeps_last = 0;
   // Empty while the simulation is sound; else why it stopped (World::failure()).
   std::string failure;
 };
@@ -86,6 +92,12 @@ class World {
     return compiled_.paths[i] ? &*compiled_.paths[i] : nullptr;
   }
   double SubstepLength() const { return compiled_.h; }
+  // The substeps of the last (or, before the first Step, the next) timestep: the scene's
+  // count, raised for a stiff impact of deformable bodies (FleshContacts::ChooseSubsteps).
+  int substeps() const { return n_; }
+  // Timesteps whose deformable impacts wanted more than FleshContacts::kMaxSubsteps substeps
+  // (their omega h passed 0.5: they may gain energy). Counted since this World was made.
+  std::int64_t substeps_capped() const { return substeps_capped_; }
 
   // World position of body `i`'s frame origin (the CSV's p*): x - R com_local.
   Vec3 OriginPosition(size_t i) const;
@@ -119,6 +131,30 @@ class World {
   // again from the poses every timestep, so not state (empty in a World made from a State
   // until its first Step).
   const std::vector<Contact>& contacts() const { return contacts_; }
+  // The pairs of the last timestep whose flesh might touch, each with the pressure patch of
+  // its last substep (see sim/flesh.h).
+  const std::vector<FleshPair>& flesh_pairs() const { return flesh_.pairs(); }
+
+  // What every pair in contact did in the last substep of the last timestep, one entry per
+  // body pair (simulate --contacts-csv): kind rigid (the contact solver's impulses), deformable
+  // (the pressure on S) or core (a deformable pair whose cores pushed as rigid bodies too).
+  struct ContactReport {
+    enum class Kind { kRigid, kDeformable, kCore };
+    int body_a = -1, body_b = -1;  // body_a < body_b
+    Kind kind = Kind::kRigid;
+    Vec3 force{0, 0, 0};           // on body_a (unit: N)
+    Vec3 torque{0, 0, 0};          // on body_a about its centre of mass (unit: N m)
+    double depth_a = 0, depth_b = 0;  // compressions (unit: m); rigid: the overlap, on both
+    double area = 0;               // of S (unit: m^2); 0 for rigid contacts
+    Vec3 centre_of_pressure{0, 0, 0};  // world (unit: m)
+    Vec3 normal{0, 1, 0};          // unit, into body_a
+  };
+  void ContactReports(std::vector<ContactReport>* out) const;
+
+  // The deformed surfaces of the deformable bodies at `poses` (a frame between the substeps
+  // of the last timestep), in body order, for the bodies touching something; the others show
+  // their rest mesh (FleshInfo::display).
+  void FleshMeshes(const std::vector<BodyPose>& poses, std::vector<BodyMesh>* out);
 
   // The per-contact stiffness seam: when set, every contact found gets the softness this
   // returns (its spring's hertz and damping ratio) instead of the rigid default, e.g. the
@@ -134,9 +170,9 @@ class World {
   void Guide();
   void Sense(size_t i);
   void Target(size_t i);
-  void Actuate(size_t i);
+  void Actuate(size_t i, int substeps);
   void DetectContacts();
-  void Substep();
+  void Substep(int k);
   void ApplyForces();
   void SolveConstraints(bool use_bias);
   void Integrate(bool constrained);
@@ -156,6 +192,7 @@ class World {
   // Scratch, rebuilt from the state every timestep or substep; never carries anything over.
   std::vector<CollisionPose> poses_;
   ContactQuery query_;
+  std::vector<double> motion_margins_;  // per body: the query's margin less any flesh (m)
   std::vector<Contact> contacts_;
   ContactSolver solver_;
   std::vector<SolverBody> solver_bodies_;
@@ -163,6 +200,12 @@ class World {
   std::vector<BodyState> before_;  // the bodies before the substep, for the observer
   std::vector<ContactSoftness> softness_;  // per contact, when softness_fn_ is set
   ContactSoftnessFn softness_fn_;
+  FleshContacts flesh_;          // the deformable pairs of the timestep
+  int n_ = 1;                    // this timestep's substeps
+  double h_ = 0;                 // this timestep's substep length dt / n_ (unit: s)
+  std::int64_t substeps_capped_ = 0;
+  std::vector<std::vector<SurfacePiece>> frame_pieces_;  // scratch of FleshMeshes
+  std::vector<deform::Partner> frame_partners_;
   StepProfile* profile_ = nullptr;
   bool started_ = false;         // Step has checked the state it started from (CheckHealth)
 };

@@ -444,7 +444,7 @@ TEST(Cli, ResumeAndStaleFolders) {
 // Ctrl-C stops after the current frame with a valid manifest; --resume then finishes.
 TEST(Cli, InterruptLeavesAValidManifest) {
   const fs::path dir = Scratch("interrupt");
-  const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/simply_implicit.yaml";
+  const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/simply_implicit_rigid.yaml";
   const std::string args = " render " + scene + " -o " + (dir / "out").string() +
                            " --width 320 --height 180 --samples 1 --overlay none";
   const std::string cmd = "timeout --preserve-status -s INT 3 " + kBinary + args + " >" + (dir / "o").string() +

@@ -24,3 +24,11 @@ target_compile_definitions(bench_pipeline PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT
 target_link_libraries(bench_pipeline PRIVATE benchmark::benchmark guidesim_render guidesim_sim
   guidesim_io guidesim_warnings)
 target_include_directories(bench_joints PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+add_executable(bench_deform bench_deform.cpp)
+target_link_libraries(bench_deform PRIVATE benchmark::benchmark guidesim_deform guidesim_warnings)
+
+add_executable(bench_shots bench_shots.cpp)
+target_compile_definitions(bench_shots PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_shots PRIVATE benchmark::benchmark guidesim_render guidesim_sim
+  guidesim_scene guidesim_warnings)

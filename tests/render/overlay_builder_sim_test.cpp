@@ -127,7 +127,7 @@ void CompareOverFrames(const std::string& scene, std::int64_t first, std::int64_
 TEST(render_overlay_builder_sim, SimplyImplicitMatchesTheFormerBuilder) {
   int contacts = 0;
   size_t trail = 0;
-  CompareOverFrames("simply_implicit.yaml", 20, 45, &contacts, &trail);
+  CompareOverFrames("simply_implicit_rigid.yaml", 20, 45, &contacts, &trail);
   EXPECT_GT(contacts, 0) << "the test should see contacts";
   EXPECT_GT(trail, 40u) << "the test should see trails grow";
 }

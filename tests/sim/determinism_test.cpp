@@ -64,6 +64,8 @@ void ExpectHash(const std::string& name, const std::string& scene) {
 
 TEST(Determinism, BirdHitByBalls) { ExpectHash("bird_balls", "bird/balls"); }
 TEST(Determinism, Knockdown) { ExpectHash("knockdown", "knockdown"); }
+// Deformable bodies: the pressure quadrature, the adaptive substeps.
+TEST(Determinism, Squash) { ExpectHash("squash", "examples/squash"); }
 
 // The hash sees the smallest change: one bit of one position at t = 0.
 TEST(Determinism, OneBitMovesTheHash) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <initializer_list>
 
 #include "scene/loader.h"
 #include "sim/world.h"
@@ -21,13 +22,14 @@ void RunToEnd(World& w) {
 }
 
 // Simply Implicit (paper 5.2): the ball knocks every toy off the shelf to the floor, then
-// goes away along its path and ends near its last key.
-TEST(scenes, SimplyImplicitKnocksEveryToyToTheFloor) {
-  const Model m = LoadShipped("simply_implicit.yaml");
+// goes away along its path and ends near its last key: with deformable toys and ball (the
+// paper's animation) and with every body rigid.
+void ExpectEveryToyOnTheFloor(const char* scene, std::initializer_list<const char*> toys) {
+  const Model m = LoadShipped(scene);
   ASSERT_FALSE(m.bodies.empty());
   World w(m);
   RunToEnd(w);
-  for (const char* toy : {"cube", "drum", "cone", "pill", "ring"}) {
+  for (const char* toy : toys) {
     const int i = m.FindBody(toy);
     ASSERT_GE(i, 0) << toy;
     const Vec3 p = w.state().bodies[static_cast<size_t>(i)].x;
@@ -39,6 +41,14 @@ TEST(scenes, SimplyImplicitKnocksEveryToyToTheFloor) {
   const double d = (w.OriginPosition(static_cast<size_t>(ball)) - last).norm();
   std::printf("ball ends %.3f m from its last key\n", d);
   EXPECT_LT(d, 0.1);
+}
+
+TEST(scenes, SimplyImplicitKnocksEveryToyToTheFloor) {
+  ExpectEveryToyOnTheFloor("simply_implicit.yaml", {"cube", "drum", "bead", "pill", "brick"});
+}
+
+TEST(scenes, SimplyImplicitRigidKnocksEveryToyToTheFloor) {
+  ExpectEveryToyOnTheFloor("simply_implicit_rigid.yaml", {"cube", "drum", "cone", "pill", "ring"});
 }
 
 }  // namespace
