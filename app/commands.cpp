@@ -322,9 +322,11 @@ int RunSimulate(const SimulateArgs& args) {
     std::fflush(stdout);
     std::fprintf(stderr,
                  "guidesim simulate: warning: %lld timesteps needed more than %d substeps for a "
-                 "deformable impact (omega h > 0.5): they may gain energy; a smaller timestep or "
-                 "a softer stiffness avoids it\n",
-                 static_cast<long long>(r.substeps_capped), FleshContacts::kMaxSubsteps);
+                 "deformable impact: for those, the flesh in contact was made softer, to what %d "
+                 "substeps integrate stably (it sinks deeper than the scene's stiffness says); a "
+                 "smaller timestep or a lower stiffness avoids it\n",
+                 static_cast<long long>(r.substeps_capped), FleshContacts::kMaxSubsteps,
+                 FleshContacts::kMaxSubsteps);
   }
   if (args.profile) PrintProfile("simulate", profile);
   if (args.stats) {

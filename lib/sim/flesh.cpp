@@ -87,7 +87,17 @@ deform::Patch FleshContacts::Evaluate(FleshPair& p, const std::vector<SolverBody
     }
     partner.pieces = &p.pieces;
   }
-  return deform::PairPatch(model_.flesh[static_cast<size_t>(p.a)]->flesh, ma, partner, p.normal);
+  deform::Patch patch =
+      deform::PairPatch(model_.flesh[static_cast<size_t>(p.a)]->flesh, ma, partner, p.normal);
+  if (p.stiffness_scale != 1) {
+    // The pressure is linear in the stiffness (and S does not move when both scale alike).
+    patch.force *= p.stiffness_scale;
+    patch.torque_a *= p.stiffness_scale;
+    patch.torque_b *= p.stiffness_scale;
+    patch.normal_force *= p.stiffness_scale;
+    patch.stiffness *= p.stiffness_scale;
+  }
+  return patch;
 }
 
 // omega^2 = K / mu at the compression the impact will reach (shared/research/implicit-model.md,
@@ -102,6 +112,7 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies, int con
   int n = configured;
   double hold = 0;  // the count the stiffest current contact needs to keep omega h <= kHoldOmegaH
   for (FleshPair& p : pairs_) {
+    p.stiffness_scale = 1;
     p.patch = Evaluate(p, bodies, /*refresh_pieces=*/false);
     const SolverBody& A = bodies[static_cast<size_t>(p.a)];
     const SolverBody& B = bodies[static_cast<size_t>(p.b)];
@@ -136,8 +147,16 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies, int con
     if (!(k_max > 0)) continue;
     const double need = std::ceil(dt * std::sqrt(k_max / mu) / kOmegaH);
     if (need > kMaxSubsteps) {
+      // omega scales with sqrt(k): the stiffness kMaxSubsteps substeps can integrate.
       *capped = true;
       n = kMaxSubsteps;
+      p.stiffness_scale = std::pow(kMaxSubsteps / need, 2);
+      const double s = p.stiffness_scale;
+      p.patch.force *= s;
+      p.patch.torque_a *= s;
+      p.patch.torque_b *= s;
+      p.patch.normal_force *= s;
+      p.patch.stiffness *= s;
     } else {
       n = std::max(n, static_cast<int>(need));
     }

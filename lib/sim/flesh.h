@@ -33,6 +33,9 @@ struct FleshPair {
   bool static_partner = false;
   std::vector<SurfacePiece> pieces;  // a rigid partner's surface near a (world)
   deform::Patch patch;           // the last substep's
+  // 1, or less for a timestep whose impact would need more than kMaxSubsteps substeps: the
+  // pressure is scaled down to what kMaxSubsteps integrate stably (omega h = kOmegaH).
+  double stiffness_scale = 1;
   // The friction row at the centre of pressure (this substep's).
   Vec3 ra{0, 0, 0}, rb{0, 0, 0}, t1{1, 0, 0}, t2{0, 0, 1};
   double tangent_mass1 = 0, tangent_mass2 = 0, limit = 0, friction = 0;
@@ -49,7 +52,9 @@ class FleshContacts {
             const std::vector<double>& motion_margins);
   // The substeps this timestep needs: at least `configured`, so that omega h <= 0.5 for every
   // pair, at most kMaxSubsteps. Evaluates each pair at the timestep start (reused by the
-  // first kick). *capped: the bound could not be met.
+  // first kick). *capped: the bound could not be met for some pair, whose stiffness is then
+  // scaled down for this timestep to what kMaxSubsteps substeps integrate (FleshPair::
+  // stiffness_scale): softer than the scene says, but stable.
   // `last`: the count of the timestep before, kept while a contact is stiff enough that
   // a change would move its energy (omega_now h > kHoldOmegaH).
   int ChooseSubsteps(const std::vector<SolverBody>& bodies, int configured, int last, double dt,

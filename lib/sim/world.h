@@ -96,7 +96,8 @@ class World {
   // count, raised for a stiff impact of deformable bodies (FleshContacts::ChooseSubsteps).
   int substeps() const { return n_; }
   // Timesteps whose deformable impacts wanted more than FleshContacts::kMaxSubsteps substeps
-  // (their omega h passed 0.5: they may gain energy). Counted since this World was made.
+  // (their flesh was made softer for them, FleshPair::stiffness_scale). Counted since this
+  // World was made.
   std::int64_t substeps_capped() const { return substeps_capped_; }
 
   // World position of body `i`'s frame origin (the CSV's p*): x - R com_local.

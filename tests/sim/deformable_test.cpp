@@ -189,6 +189,24 @@ TEST(Deformable, ElasticRestitutionHoldsForStiffFleshThroughMoreSubsteps) {
   }
 }
 
+// Past what 256 substeps can follow (k = 1e12 N/m^3 at 13.7 m/s: omega h would be ~4 at the
+// cap), the pair's flesh is softened for those timesteps instead of injecting energy (with
+// the explicit force alone the ball left at 50 m/s): it bounces back, and the World says so.
+TEST(Deformable, FleshTooStiffForTheTimestepIsSoftenedNotBlownUp) {
+  const Model m = Approach(1e12, 0, 13.7);
+  World w(m);
+  double v_out = 0;
+  for (int s = 0; s < 40; ++s) {
+    w.Step();
+    if (w.state().bodies[1].x.y() > kR + 0.005 && w.state().bodies[1].v.y() > 0) {
+      v_out = w.state().bodies[1].v.y();
+      break;
+    }
+  }
+  EXPECT_GT(w.substeps_capped(), 0);
+  EXPECT_NEAR(v_out / 13.7, 1.0, 0.02);
+}
+
 // Hunt-Crossley: e against beta v0 from the research note's table.
 TEST(Deformable, RestitutionFollowsHuntCrossley) {
   const double v0 = 2;
