@@ -216,6 +216,19 @@ std::string BuildId() {
 }
 
 namespace {
+// The flesh of some deformable impacts was softened (FleshContacts::ChooseSubsteps).
+void WarnSubstepsCapped(const char* command, std::int64_t timesteps) {
+  if (timesteps <= 0) return;
+  std::fflush(stdout);
+  std::fprintf(stderr,
+               "guidesim %s: warning: %lld timesteps needed more than %d substeps for a "
+               "deformable impact: for those, the flesh in contact was made softer, to what %d "
+               "substeps integrate stably (it sinks deeper than the scene's stiffness says); a "
+               "smaller timestep or a lower stiffness avoids it\n",
+               command, static_cast<long long>(timesteps), FleshContacts::kMaxSubsteps,
+               FleshContacts::kMaxSubsteps);
+}
+
 void PrintProfile(const char* command, const StepProfile& profile) {
   std::fflush(stdout);
   std::cout << "profile (" << command << "): wall time per phase; encode and write run on "
@@ -318,16 +331,7 @@ int RunSimulate(const SimulateArgs& args) {
                   ? (", resumed at frame " + std::to_string(r.resumed_from)).c_str()
                   : "");
   if (!args.cache.empty()) std::printf("wrote the simulation cache %s\n", args.cache.c_str());
-  if (r.substeps_capped > 0) {
-    std::fflush(stdout);
-    std::fprintf(stderr,
-                 "guidesim simulate: warning: %lld timesteps needed more than %d substeps for a "
-                 "deformable impact: for those, the flesh in contact was made softer, to what %d "
-                 "substeps integrate stably (it sinks deeper than the scene's stiffness says); a "
-                 "smaller timestep or a lower stiffness avoids it\n",
-                 static_cast<long long>(r.substeps_capped), FleshContacts::kMaxSubsteps,
-                 FleshContacts::kMaxSubsteps);
-  }
+  WarnSubstepsCapped("simulate", r.substeps_capped);
   if (args.profile) PrintProfile("simulate", profile);
   if (args.stats) {
     char line[256];
@@ -415,6 +419,7 @@ int RunRender(const RenderArgs& args) {
       break;
   }
   if (!r.note.empty()) std::cerr << "guidesim render: " << r.note << "\n";
+  WarnSubstepsCapped("render", r.substeps_capped);
   const double fps = r.wall > 0 ? r.written / r.wall : 0.0;
   if (args.no_frames) {
     std::printf("wrote %s (%d frames) in %.2f s (%.2f fps)\n", args.video.c_str(), r.written,

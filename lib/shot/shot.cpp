@@ -136,6 +136,9 @@ class FrameSource {
     return OkStatus();
   }
 
+  // World::substeps_capped of the simulation, if one ran.
+  std::int64_t substeps_capped() const { return world_ ? world_->substeps_capped() : 0; }
+
  private:
   const Model& model_;
   StepProfile* profile_;
@@ -392,6 +395,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   // The guard stopped the world (or the cache could not be read): the frames before are
   // sound and kept.
   if (frame_error.ok() && !source_status.ok()) frame_error = source_status;
+  result.substeps_capped = source.substeps_capped();
   collect_written();
   Status manifest_error;
   if (frames_to_folder) {
