@@ -149,9 +149,59 @@ struct Body {
   const Motion* m;
   // delta at world P; *grad (world) = grad delta, zero inside the core. One square root per
   // call (this is the quadrature's inner loop).
-  double Depth(const Vec3& P, Vec3* grad = nullptr) const {
+  // `extend`: inside the core too, delta = T + the depth inside the core (a crushed flesh's
+  // pressure goes on rising at the same rate until the cores touch), so that the pair's
+  // equal-pressure surface exists while one flesh is fully compressed and the other is not.
+  double Depth(const Vec3& P, Vec3* grad = nullptr, bool extend = false) const {
     const Vec3 pb = m->ToBody(P);
     const Core& c = f->core;
+    if (extend) {
+      double inside = 0;  // the distance to the core's surface from inside it (> 0), else 0
+      Vec3 out_dir = Vec3::Zero();  // body frame: the core's outward normal there
+      switch (c.kind) {
+        case Core::Kind::kBall:
+        case Core::Kind::kCapsule:
+          break;  // len - round below is already signed
+        case Core::Kind::kBox: {
+          const Vec3 gap = c.half_size - pb.cwiseAbs();
+          if (gap.minCoeff() > 0) {
+            int k = 0;
+            inside = gap.minCoeff(&k);
+            out_dir[k] = pb[k] >= 0 ? 1 : -1;
+          }
+          break;
+        }
+        case Core::Kind::kCylinder: {
+          const double rad = std::hypot(pb.x(), pb.z());
+          const double gr = c.radius - rad, gy = c.half_length - std::abs(pb.y());
+          if (gr > 0 && gy > 0) {
+            if (gr < gy) {
+              inside = gr;
+              out_dir = rad > 0 ? Vec3(pb.x() / rad, 0, pb.z() / rad) : Vec3::UnitX();
+            } else {
+              inside = gy;
+              out_dir = Vec3(0, pb.y() >= 0 ? 1 : -1, 0);
+            }
+          }
+          break;
+        }
+      }
+      if (inside > 0) {
+        if (grad) *grad = -(m->rotation * out_dir);
+        return f->thickness + inside;
+      }
+      if (c.kind == Core::Kind::kBall || c.kind == Core::Kind::kCapsule) {
+        const Vec3 d = c.kind == Core::Kind::kBall
+                           ? pb
+                           : Vec3(pb.x(), pb.y() - std::clamp(pb.y(), -c.half_length, c.half_length),
+                                  pb.z());
+        const double len = d.norm();
+        if (len < c.radius) {
+          if (grad) *grad = len > 0 ? Vec3(-(m->rotation * d) / len) : Vec3::Zero();
+          return f->thickness + c.radius - len;
+        }
+      }
+    }
     Vec3 d;  // from the nearest core point (or the skeleton, for the rounded cores) to pb
     double round = 0;
     switch (c.kind) {
@@ -876,12 +926,13 @@ struct GraphPartner {
   // h at P and its gradient; delta_a (and its gradient), delta_b.
   double Eval(const Body& a, const Vec3& P, Vec3* gh, double* da, Vec3* gda, double* db,
               Vec3* gdb) const {
-    *da = a.Depth(P, gda);
     if (b) {
-      *db = b->Depth(P, gdb);
+      *da = a.Depth(P, gda, /*extend=*/true);
+      *db = b->Depth(P, gdb, /*extend=*/true);
       *gh = ka * *gda - kb * *gdb;
       return ka * *da - kb * *db;
     }
+    *da = a.Depth(P, gda);
     *db = 0;
     *gdb = Vec3::Zero();
     return PieceDistance(P, gh);
@@ -1191,20 +1242,42 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
   j.s_hi = e.dot(pa - mid);
   j.s_lo = e.dot(pb - mid);
   if (partner.b && !(j.s_hi > j.s_lo)) return;  // the cores overlap along e
+  if (partner.b) {
+    // S may lie inside a core once that flesh is crushed (Body::Depth's `extend`): up to the
+    // other flesh's thickness into it, and no deeper than half the core (past which the
+    // extended depth would fall again).
+    const double far_a = e.dot(a.SupportMin(-e) - mid);               // a's core spans [s_hi, far_a]
+    const double far_b = e.dot(partner.b->SupportMin(e) - mid);       // b's spans [far_b, s_lo]
+    const double lo = std::max(std::min(j.s_lo, j.s_hi - a.f->thickness), 0.5 * (j.s_lo + far_b));
+    const double hi = std::min(std::max(j.s_hi, j.s_lo + partner.b->f->thickness),
+                               0.5 * (j.s_hi + far_a));
+    j.s_lo = lo;
+    j.s_hi = hi;
+  }
   // The centre line: the candidate whose S point is deepest.
   const Vec3 cand[3] = {mid, on_plane(pa), on_plane(pb)};
+  SPoint sps[3];
   double best = 0;
-  SPoint best_sp;
-  for (const Vec3& x : cand) {
-    j.x0 = x;
-    const SPoint sp = LinePoint(j, x, 0.5 * (j.s_lo + j.s_hi));
-    if (sp.ok && sp.da > best) {
-      best = sp.da;
-      best_sp = sp;
-      j.x0 = x;
+  int best_k = -1;
+  for (int k = 0; k < 3; ++k) {
+    j.x0 = cand[k];
+    sps[k] = LinePoint(j, cand[k], 0.5 * (j.s_lo + j.s_hi));
+    if (sps[k].ok && sps[k].da > best) {
+      best = sps[k].da;
+      best_k = k;
     }
   }
   if (!(best > 0)) return;
+  // Flat faces pressed together are deepest all over their overlap: centre the grid on the
+  // smaller body's face there (a brick on a cushion: the brick's face), not on the midpoint
+  // of the two supports, so the polar grid sees S about its middle.
+  {
+    const double tie = 1e-9 * a.f->thickness;
+    const bool b_smaller = partner.b ? partner.b->Bound() < a.Bound() : false;
+    const int prefer = b_smaller ? 2 : 1;
+    if (sps[prefer].ok && sps[prefer].da >= best - tie) best_k = prefer;
+  }
+  const SPoint best_sp = sps[best_k];
   j.x0 = on_plane(best_sp.P);
   acc->Depth(best_sp.P, best_sp.da, std::max(0.0, best_sp.db));
   {

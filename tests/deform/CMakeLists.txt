@@ -1,3 +1,4 @@
 guidesim_test(deform_field_test SOURCES field_test.cpp LIBS guidesim_deform)
 guidesim_test(deform_contact_test SOURCES contact_test.cpp LIBS guidesim_deform)
 guidesim_test(deform_display_test SOURCES display_test.cpp LIBS guidesim_deform)
+guidesim_test(deform_pair_crush_test SOURCES pair_crush_test.cpp LIBS guidesim_deform)
