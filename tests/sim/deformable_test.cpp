@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "control/actuator.h"
@@ -205,6 +206,22 @@ TEST(Deformable, FleshTooStiffForTheTimestepIsSoftenedNotBlownUp) {
   }
   EXPECT_GT(w.substeps_capped(), 0);
   EXPECT_NEAR(v_out / 13.7, 1.0, 0.02);
+}
+
+// Restitution does not depend on the timestep: the same impact at dt = 0.04 s with 4
+// substeps (h = 10 ms, omega h = 2.8 at k = 1e6 without more substeps) and at dt = 0.01 s.
+TEST(Deformable, RestitutionDoesNotDependOnTheTimestep) {
+  for (const auto& [dt, n] : {std::pair{0.04, 4}, std::pair{0.01, 10}, std::pair{0.02, 10}}) {
+    for (const double beta : {0.0, 0.25}) {
+      Model m = Approach(1e6, beta, 2);
+      m.timestep = dt;
+      m.substeps = n;
+      const Bounce b = Collide(m);
+      ASSERT_GT(b.t_out, 0) << "dt " << dt;
+      const double expect = beta == 0 ? 1.0 : 0.7484;  // Hunt-Crossley at beta v0 = 0.5
+      EXPECT_NEAR(b.v_out / b.v_in, expect, 0.01 * expect) << "dt " << dt << ", beta " << beta;
+    }
+  }
 }
 
 // Hunt-Crossley: e against beta v0 from the research note's table.
