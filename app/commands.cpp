@@ -24,6 +24,7 @@
 #include "render/renderer.h"
 #include "shot/shot.h"
 #include "scene/loader.h"
+#include "sim/advice.h"
 #include "sim/flesh.h"
 #include "sim/mass.h"
 #include "guidesim/version.h"
@@ -202,6 +203,9 @@ int RunCheck(const CheckArgs& args) {
     std::cout << "  " << type << ": " << m.bodies[static_cast<size_t>(j.bodies[0])].name << " - "
               << m.bodies[static_cast<size_t>(j.bodies[1])].name << "\n";
   }
+  // Parameters that predict trouble: advice on stderr, still exit 0.
+  std::fflush(stdout);
+  for (const Diagnostic& d : Advise(m)) std::cerr << FormatWarning(d) << "\n";
   return kExitOk;
 }
 

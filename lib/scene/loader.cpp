@@ -271,6 +271,7 @@ void SceneReader::Read(const Val& root) {
     counts_ok_ = false;
   }
   if (auto v = top.Get("timestep")) {
+    m_.timestep_loc = v->loc;
     timestep_val_.emplace(*v);
     counts_ok_ = r_.Number(*v, m_.timestep, Range::Positive()) && counts_ok_;
   }

@@ -218,6 +218,7 @@ struct Model {
   std::vector<Body> bodies;
   std::vector<Joint> joints;
   FileLoc duration_loc;          // the `duration` value, where count limits are reported
+  std::optional<FileLoc> timestep_loc;  // the `timestep` value, when the file gives it
 
   // Frames i = 0 .. floor(duration * fps); frame i shows time i / fps. Computed in double
   // and saturated (a loaded model has at most limits::kMaxFrames).

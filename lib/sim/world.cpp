@@ -11,8 +11,6 @@
 namespace guidesim {
 namespace {
 
-// Time constant of the sensor's smoothing of external actions (unit: s); see World::Sense.
-constexpr double kSensorTime = 0.1;
 // A body is settled at the end of its path within this fraction of its basic distance (or
 // angle) from the last key; see World::Sense.
 constexpr double kSettledFraction = 0.1;

@@ -124,6 +124,8 @@ class World {
   // state is then the broken one, for no further use.
   const std::string& failure() const { return state_.failure; }
   bool failed() const { return !state_.failure.empty(); }
+  // Time constant of the sensor's smoothing of external actions (unit: s); see World::Sense.
+  static constexpr double kSensorTime = 0.1;
   // Bounds past which a body's motion is taken for a blow-up (unit: m/s, rad/s).
   static constexpr double kMaxSpeed = 1e6;
   static constexpr double kMaxAngularSpeed = 1e6;

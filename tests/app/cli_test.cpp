@@ -511,3 +511,22 @@ TEST(Cli, FullDiskLeavesNoTruncatedFrame) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// check warns (stderr, exit 0) where the parameters predict trouble: the shipped example of a
+// too weak actuator.
+TEST(Cli, CheckWarnsOfATooWeakActuator) {
+  const CmdResult r =
+      Guidesim("check " + std::string(GUIDESIM_SOURCE_DIR) + "/scenes/examples/too_weak.yaml");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("too_weak.yaml:23:7: warning: body 'ball': max_force 5 N cannot hold the "
+                       "body against gravity, its weight m |g| being 64.2 N (6.54 kg)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("is valid"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace guidesim

@@ -14,3 +14,4 @@ guidesim_test(sim_restart_test SOURCES restart_test.cpp LIBS guidesim_sim guides
 guidesim_test(sim_determinism_test SOURCES determinism_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_contact_softness_test SOURCES contact_softness_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_deformable_test SOURCES deformable_test.cpp LIBS guidesim_sim)
+guidesim_test(sim_advice_test SOURCES advice_test.cpp LIBS guidesim_sim guidesim_scene)

@@ -1,0 +1,101 @@
+#include "sim/advice.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "deform/contact.h"
+#include "deform/field.h"
+#include "math/spline.h"
+#include "sim/flesh.h"
+#include "sim/mass.h"
+#include "sim/world.h"
+
+namespace guidesim {
+namespace {
+
+std::string G(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// The arc length of a path (m), from 64 chords per key interval.
+double PathLength(const TranslationActuator& ta) {
+  const CardinalSpline path(ta.keys, ta.tension, ta.loop);
+  const int n = 64 * static_cast<int>(std::ceil(path.MaxParam()));
+  double length = 0;
+  Vec3 previous = path.Eval(0);
+  for (int i = 1; i <= n; ++i) {
+    const Vec3 p = path.Eval(path.MaxParam() * i / n);
+    length += (p - previous).norm();
+    previous = p;
+  }
+  return length;
+}
+
+}  // namespace
+
+std::vector<Diagnostic> Advise(const Model& model) {
+  std::vector<Diagnostic> out;
+  const double g = model.gravity.norm();
+  const double dt = model.timestep;
+  if (dt > World::kSensorTime) {
+    out.push_back({model.timestep_loc.value_or(FileLoc{model.file, 0, 0}),
+                   "timestep " + G(dt) + " s is longer than the sensor's time constant, " +
+                       G(World::kSensorTime) + " s: a collision would be learned as a lasting " +
+                       "action and cancelled by the actuators instead of deflecting the body " +
+                       "(paper 4.2); a timestep of 0.02 s is the usual"});
+  }
+  for (const Body& b : model.bodies) {
+    if (b.is_static) continue;
+    const double mass = BodyMassProperties(b).mass;
+    const double available = model.duration - b.spawn_time;
+    if (b.translation) {
+      const TranslationActuator& ta = *b.translation;
+      if (g > 0 && ta.max_force < mass * g) {
+        out.push_back({ta.loc, "body '" + b.name + "': max_force " + G(ta.max_force) +
+                                   " N cannot hold the body against gravity, its weight m |g| " +
+                                   "being " + G(mass * g) + " N (" + G(mass) +
+                                   " kg): it will sag below its path"});
+      }
+      const double cruise = ta.alpha * ta.basic_distance / dt;
+      if (!ta.loop && cruise > 0 && available > 0) {
+        const double length = PathLength(ta);
+        if (length / cruise > available) {
+          out.push_back({ta.loc, "body '" + b.name + "': at its cruise speed alpha x " +
+                                     "basic_distance / timestep = " + G(cruise) + " m/s, its " +
+                                     G(length) + " m path takes " + G(length / cruise) +
+                                     " s, longer than the " + G(available) +
+                                     " s the shot gives it: it will not reach its last key"});
+        }
+      }
+    }
+    if (b.deformable && g > 0) {
+      // The impact of a fall from its initial height to y = 0 (its speed as given, plus
+      // gravity), against a rigid floor: the sphere's closed forms with R the smallest radius.
+      const deform::Flesh flesh = deform::FleshOf(b.shape, *b.deformable);
+      const double height = std::max(0.0, b.position.dot(-model.gravity / g));
+      const double v = std::sqrt(b.velocity.squaredNorm() + 2 * g * height);
+      const double R = flesh.thickness + (flesh.core.kind == deform::Core::Kind::kBox
+                                              ? flesh.core.half_size.minCoeff()
+                                              : flesh.core.radius);
+      const double k = flesh.stiffness;
+      const double d = std::min(std::cbrt(3 * mass * v * v / (2 * kPi * k * R)), flesh.thickness);
+      const double K = deform::SpherePlaneStiffness(k, R, d);
+      const double need = std::ceil(dt * std::sqrt(K / mass) / FleshContacts::kOmegaH);
+      if (need > FleshContacts::kMaxSubsteps) {
+        out.push_back({b.deformable->loc,
+                       "body '" + b.name + "': its flesh (stiffness " + G(k) +
+                           " N/m^3) landing at " + G(v) + " m/s would need about " + G(need) +
+                           " substeps per timestep, more than the " +
+                           std::to_string(FleshContacts::kMaxSubsteps) +
+                           " allowed: it would be made softer for those timesteps (lower the "
+                           "stiffness or the timestep)"});
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace guidesim
