@@ -67,27 +67,24 @@ GaussRule MakeGauss(int n) {
   g.n = n;
   for (int i = 0; i < n; ++i) {
     double z = std::cos(kPi * (i + 0.75) / (n + 0.5));
-    double dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = z;
+    // P_n(z) by the three-term recurrence, and P_n'(z).
+    auto legendre = [n](double x, double* dp) {
+      double p0 = 1, p1 = x;
       for (int j = 2; j <= n; ++j) {
-        const double p2 = ((2 * j - 1) * z * p1 - (j - 1) * p0) / j;
+        const double p2 = ((2 * j - 1) * x * p1 - (j - 1) * p0) / j;
         p0 = p1;
         p1 = p2;
       }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const double dz = p1 / dp;
+      *dp = n * (x * p1 - p0) / (x * x - 1);
+      return p1;
+    };
+    double dp = 1;
+    for (int it = 0; it < 100; ++it) {
+      const double dz = legendre(z, &dp) / dp;
       z -= dz;
       if (std::abs(dz) < 1e-16) break;
     }
-    // Recompute the derivative at the converged node for the weight.
-    double p0 = 1, p1 = z;
-    for (int j = 2; j <= n; ++j) {
-      const double p2 = ((2 * j - 1) * z * p1 - (j - 1) * p0) / j;
-      p0 = p1;
-      p1 = p2;
-    }
-    dp = n * (z * p1 - p0) / (z * z - 1);
+    legendre(z, &dp);  // the derivative at the converged node, for the weight
     const double wz = 2 / ((1 - z * z) * dp * dp);
     // Nodes in increasing order on [0, 1].
     g.x[n - 1 - i] = 0.5 * (1 + z);

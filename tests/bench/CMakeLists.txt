@@ -27,6 +27,7 @@ target_include_directories(bench_joints PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 add_executable(bench_deform bench_deform.cpp)
 target_link_libraries(bench_deform PRIVATE benchmark::benchmark guidesim_deform guidesim_warnings)
+target_include_directories(bench_deform PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 add_executable(bench_shots bench_shots.cpp)
 target_compile_definitions(bench_shots PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

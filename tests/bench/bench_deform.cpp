@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "deform/builders.h"
 #include "deform/contact.h"
 
 namespace {
@@ -52,30 +53,7 @@ std::vector<SurfacePiece> Floor() {
 }
 
 // The 6 faces of the box [-0.5, 0.5] x [-1, 0] x [-0.5, 0.5] (its top at y = 0).
-std::vector<SurfacePiece> BoxFaces() {
-  std::vector<SurfacePiece> out;
-  const Vec3 centre(0, -0.5, 0), half(0.5, 0.5, 0.5);
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int sign = -1; sign <= 1; sign += 2) {
-      Vec3 n = Vec3::Zero();
-      n[axis] = sign;
-      const int i = (axis + 1) % 3, j = (axis + 2) % 3;
-      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-      a[i] = half[i];
-      b[j] = half[j];
-      const Vec3 fc = centre + n * half[axis];
-      SurfacePiece s;
-      s.kind = SurfacePiece::Kind::kPolygon;
-      s.normal = n;
-      s.offset = n.dot(fc);
-      std::vector<Vec3> q = {fc - a - b, fc + a - b, fc + a + b, fc - a + b};
-      if (sign < 0) std::swap(q[1], q[3]);
-      s.polygon = q;
-      out.push_back(s);
-    }
-  }
-  return out;
-}
+std::vector<SurfacePiece> BoxFaces() { return test::BoxFaces(Vec3(0, -0.5, 0), Vec3(0.5, 0.5, 0.5)); }
 
 void Run(benchmark::State& state, const Flesh& a, const Motion& ma, const Partner& b) {
   for (auto _ : state) {

@@ -10,37 +10,16 @@
 #include <vector>
 
 #include "deform/display.h"
+#include "deform/builders.h"
 #include "deform/display_bulge.h"
 
 namespace guidesim::deform {
 namespace {
 
-Flesh Ball(double R, double T, double k = 1e5) {
-  Flesh f;
-  f.core.kind = Core::Kind::kBall;
-  f.core.radius = R - T;
-  f.thickness = T;
-  f.stiffness = k;
-  return f;
-}
+using test::At;
+using test::Ball;
+using test::Plane;
 
-Motion At(const Vec3& origin, const Mat3& rotation = Mat3::Identity()) {
-  Motion m;
-  m.origin = origin;
-  m.rotation = rotation;
-  m.com = origin;
-  return m;
-}
-
-SurfacePiece Plane(const Vec3& n, double offset) {
-  SurfacePiece p;
-  p.kind = SurfacePiece::Kind::kPlane;
-  p.normal = n;
-  p.offset = offset;
-  return p;
-}
-
-// The faces of the box [lo, hi] as polygons, counter-clockwise seen from outside.
 std::vector<SurfacePiece> BoxFaces(const Vec3& lo, const Vec3& hi) {
   std::vector<SurfacePiece> faces;
   for (int a = 0; a < 3; ++a) {

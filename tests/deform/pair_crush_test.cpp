@@ -8,19 +8,13 @@
 
 #include <cmath>
 
+#include "deform/builders.h"
 #include "deform/contact.h"
 
 namespace guidesim::deform {
 namespace {
 
-Flesh BoxFlesh(const Vec3& core_half, double T, double k) {
-  Flesh f;
-  f.core.kind = Core::Kind::kBox;
-  f.core.half_size = core_half;
-  f.thickness = T;
-  f.stiffness = k;
-  return f;
-}
+using test::BoxFlesh;
 
 // The cushion (core top at y = 0.2, rest top at 0.3) and the brick above it, pressed by d.
 Patch Press(double d, double yaw_deg) {
