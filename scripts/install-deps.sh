@@ -12,7 +12,15 @@ PACKAGES=(
   # its sanitizer and libFuzzer runtimes, llvm-symbolizer (in llvm) for readable stacks, and
   # ccache to rebuild the three build folders fast.
   clang libclang-rt-14-dev llvm ccache
+  # glTF export (guidesim export) and the real clients its tests check it with: tinygltf writes
+  # it; Blender 3.4 imports it headless (tests/gltf); the report is looked at in a headless
+  # Chromium (tests/report). Node.js runs the Khronos glTF validator (npm package, below).
+  libtinygltf-dev blender chromium
 )
+# Node.js and npm: the machine's own when it has them (a newer Node.js may ship its own npm,
+# which Debian's npm package would conflict with); else Debian's.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -21,17 +29,23 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -ne 0 ]; then
+  echo "install-deps: installing ${missing[*]}" >&2
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null 2>&1 || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    SUDO="sudo"
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  echo "install-deps: done" >&2
 fi
 
-echo "install-deps: installing ${missing[*]}" >&2
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null 2>&1 || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-  SUDO="sudo"
+# The Khronos glTF validator, at the version tests/gltf/package-lock.json pins, into
+# tests/gltf/node_modules (not in git).
+here=$(cd "$(dirname "$0")/.." && pwd)
+if [ ! -f "$here/tests/gltf/node_modules/gltf-validator/package.json" ]; then
+  echo "install-deps: installing the npm package gltf-validator (tests/gltf)" >&2
+  (cd "$here/tests/gltf" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "install-deps: done" >&2

@@ -24,7 +24,7 @@
 
 namespace guidesim {
 
-inline constexpr std::uint32_t kCacheFormatVersion = 1;
+inline constexpr std::uint32_t kCacheFormatVersion = 2;
 // Limits: a file past them is refused as corrupted, naming the limit and the number found.
 inline constexpr std::uint64_t kMaxRecordPayloadBytes = std::uint64_t{1} << 30;  // 1 GiB
 inline constexpr std::size_t kMaxBuildIdBytes = 4096;                            // 4 KiB

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "cache/bytes.h"
+#include "snapshot/sample_bytes.h"
 
 namespace guidesim {
 namespace {
@@ -14,7 +15,7 @@ using cache_detail::ByteWriter;
 constexpr std::size_t kVec3Bytes = 3 * 8;
 constexpr std::size_t kPoseBytes = kVec3Bytes + 4 * 8 + 1;
 constexpr std::size_t kGuideMinBytes = 4 + 1 + 2 * kVec3Bytes + 4;
-constexpr std::size_t kContactBytes = 2 * kVec3Bytes;
+constexpr std::size_t kContactBytes = 2 * kVec3Bytes + 2 * 4;
 constexpr std::size_t kMeshMinBytes = 4 + 4 + 4;
 constexpr std::size_t kTriangleBytes = 3 * 4;
 constexpr std::uint64_t kMaxCount = std::numeric_limits<std::uint32_t>::max();
@@ -84,6 +85,37 @@ Status ValidateSnapshot(const FrameSnapshot& s, std::int64_t body_count) {
     return Status::Error("the snapshot has " + std::to_string(s.contacts.size()) +
                          " contacts, past 2^32 - 1");
   }
+  for (std::size_t i = 0; i < s.contacts.size(); ++i) {
+    const ContactMark& c = s.contacts[i];
+    if (c.body_a < 0 || c.body_a >= body_count || c.body_b < 0 || c.body_b >= body_count ||
+        c.body_a == c.body_b) {
+      return Status::Error("contact " + std::to_string(i) + " names bodies " +
+                           std::to_string(c.body_a) + " and " + std::to_string(c.body_b) +
+                           ", not two of the " + std::to_string(body_count) + " bodies");
+    }
+  }
+  if (s.samples.size() > kMaxCount) {
+    return Status::Error("the snapshot has " + std::to_string(s.samples.size()) +
+                         " guidance samples, past 2^32 - 1");
+  }
+  for (std::size_t i = 0; i < s.samples.size(); ++i) {
+    const GuideSample& g = s.samples[i];
+    if (g.body < 0 || g.body >= body_count) {
+      return Status::Error("guidance sample " + std::to_string(i) + " names body " +
+                           std::to_string(g.body) + ", outside the " +
+                           std::to_string(body_count) + " bodies");
+    }
+    // Time order, then body order (NaN times are refused too).
+    if (i > 0) {
+      const GuideSample& p = s.samples[i - 1];
+      if (!(g.time >= p.time) || (g.time == p.time && g.body <= p.body)) {
+        return Status::Error("guidance sample " + std::to_string(i) +
+                             " is not after the one before it (time, then body order)");
+      }
+    } else if (!(g.time == g.time)) {
+      return Status::Error("guidance sample 0 has no time (NaN)");
+    }
+  }
   previous = -1;
   for (std::size_t i = 0; i < s.meshes.size(); ++i) {
     const BodyMesh& m = s.meshes[i];
@@ -133,6 +165,8 @@ void EncodeSnapshot(const FrameSnapshot& s, std::string* out) {
   for (const ContactMark& c : s.contacts) {
     PutVec3(w, c.point);
     PutVec3(w, c.normal);
+    w.I32(c.body_a);
+    w.I32(c.body_b);
   }
   w.U32(static_cast<std::uint32_t>(s.meshes.size()));
   for (const BodyMesh& m : s.meshes) {
@@ -144,6 +178,8 @@ void EncodeSnapshot(const FrameSnapshot& s, std::string* out) {
       for (int k : t) w.I32(k);
     }
   }
+  w.U32(static_cast<std::uint32_t>(s.samples.size()));
+  for (const GuideSample& g : s.samples) PutGuideSample(w, g);
 }
 
 Status DecodeSnapshot(std::string_view payload, std::int64_t body_count, FrameSnapshot* out) {
@@ -196,7 +232,12 @@ Status DecodeSnapshot(std::string_view payload, std::int64_t body_count, FrameSn
   if (Status st = GetCount(r, "contact", kContactBytes, &n); !st.ok()) return st;
   s.contacts.resize(n);
   for (ContactMark& c : s.contacts) {
-    if (!GetVec3(r, &c.point) || !GetVec3(r, &c.normal)) return Ends("a contact");
+    std::int32_t a = 0, b = 0;
+    if (!GetVec3(r, &c.point) || !GetVec3(r, &c.normal) || !r.I32(&a) || !r.I32(&b)) {
+      return Ends("a contact");
+    }
+    c.body_a = a;
+    c.body_b = b;
   }
 
   if (Status st = GetCount(r, "mesh", kMeshMinBytes, &n); !st.ok()) return st;
@@ -220,6 +261,16 @@ Status DecodeSnapshot(std::string_view payload, std::int64_t body_count, FrameSn
         if (!r.I32(&v)) return Ends("a mesh");
         k = v;
       }
+    }
+  }
+  if (Status st = GetCount(r, "guidance sample", kGuideSampleBytes, &n); !st.ok()) return st;
+  s.samples.resize(n);
+  for (GuideSample& g : s.samples) {
+    const std::size_t before = r.remaining();
+    if (!GetGuideSample(r, &g)) {
+      return before - r.remaining() == kGuideSampleBytes
+                 ? Status::Error("a guidance sample has unknown flags")
+                 : Ends("a guidance sample");
     }
   }
   if (r.remaining() != 0) {

@@ -17,6 +17,7 @@
 #include "io/png.h"
 #include "io/video.h"
 #include "render/overlay_builder.h"
+#include "shot/frame_source.h"
 #include "shot/manifest.h"
 #include "sim/frames.h"
 #include "sim/state_io.h"
@@ -30,16 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// The scene file has been loaded already; this only bounds the read for its hash, should it
-// have grown since.
-constexpr std::uint64_t kMaxSceneBytesToHash = std::uint64_t{256} << 20;  // 256 MiB
-
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::int64_t NanosecondsSince(Clock::time_point t0) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
 }
 
 ShotResult Fail(ShotExit exit, std::string error) {
@@ -48,105 +41,6 @@ ShotResult Fail(ShotExit exit, std::string error) {
   r.error = std::move(error);
   return r;
 }
-
-// The checkpoint payload: the World's State, then the FrameSampler's (sizes first).
-std::string EncodeCheckpoint(const State& state, const SamplerState& sampler) {
-  std::string a, b;
-  EncodeState(state, &a);
-  EncodeSamplerState(sampler, &b);
-  std::string out;
-  ByteWriter w(&out);
-  w.String(a);
-  w.String(b);
-  return out;
-}
-
-Status DecodeCheckpoint(const std::string& payload, const Model& model, State* state,
-                        SamplerState* sampler) {
-  ByteReader r(payload);
-  const std::string a = r.String(payload.size()), b = r.String(payload.size());
-  if (!r.ok() || !r.AtEnd()) return Status::Error("checkpoint is damaged");
-  if (Status s = DecodeState(a, model, state); !s.ok()) return s;
-  return DecodeSamplerState(b, model, sampler);
-}
-
-// Where the frames of a render come from: a simulation from t = 0, or a cache (its frames,
-// then a simulation from its last checkpoint for the frames it does not hold).
-class FrameSource {
- public:
-  FrameSource(const Model& model, StepProfile* profile) : model_(model), profile_(profile) {}
-
-  Status OpenCache(const std::string& path, const CacheIdentity& identity, std::int64_t last,
-                   std::string* note) {
-    CacheReader reader;
-    if (Status s = CacheReader::Open(path, identity, &reader); !s.ok()) return s;
-    cache_.emplace(std::move(reader));
-    cached_ = std::min<std::int64_t>(cache_->frames(), last + 1);
-    if (cached_ <= last) {
-      // The cache stops before the last frame wanted: simulate from its last checkpoint.
-      std::optional<CacheCheckpoint> cp;
-      if (Status s = cache_->CheckpointAtOrBefore(cache_->frames(), &cp); !s.ok()) return s;
-      State state;
-      SamplerState sampler;
-      if (cp) {
-        if (Status s = DecodeCheckpoint(cp->payload, model_, &state, &sampler); !s.ok()) {
-          return s.Prefixed("cache '" + path + "': ");
-        }
-        world_.emplace(model_, std::move(state));
-        sampler_.emplace(*world_, std::move(sampler));
-        cached_ = cp->next_frame;
-      } else {
-        world_.emplace(model_);
-        sampler_.emplace(*world_);
-        cached_ = 0;
-      }
-      *note = cache_->note() + ": frames " + std::to_string(cached_) +
-              " to " + std::to_string(last) + " are simulated" +
-              (cp ? " from its checkpoint at frame " + std::to_string(cached_) : " from t = 0");
-    }
-    return OkStatus();
-  }
-
-  void StartSimulation() {
-    world_.emplace(model_);
-    sampler_.emplace(*world_);
-  }
-
-  // Calls on_frame for frames 0..last in order.
-  Status Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,
-             bool* stopped) {
-    *stopped = false;
-    FrameSnapshot snapshot;
-    for (std::int64_t i = 0; i < cached_ && i <= last; ++i) {
-      const auto t0 = Clock::now();
-      if (Status s = cache_->ReadFrame(i, &snapshot); !s.ok()) return s;
-      if (profile_) profile_->Add(Phase::kSnapshot, NanosecondsSince(t0));
-      if (!on_frame(snapshot)) {
-        *stopped = true;
-        return OkStatus();
-      }
-    }
-    if (!sampler_ || cached_ > last) return OkStatus();
-    world_->SetProfile(profile_);
-    sampler_->SetProfile(profile_);
-    if (!sampler_->Run(last, on_frame)) {
-      if (world_->failed()) return Status::Error(world_->failure());
-      *stopped = true;
-    }
-    return OkStatus();
-  }
-
-  // World::substeps_capped of the simulation, if one ran.
-  std::int64_t substeps_capped() const { return world_ ? world_->substeps_capped() : 0; }
-
- private:
-  const Model& model_;
-  StepProfile* profile_;
-  std::optional<CacheReader> cache_;
-  std::int64_t cached_ = 0;  // frames 0..cached_-1 come from the cache
-  std::optional<World> world_;
-  std::optional<FrameSampler> sampler_;
-};
 
 }  // namespace
 
@@ -208,7 +102,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
     if (Status s = VideoWriter::CheckFolder(o.video); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
   std::string scene_bytes;
-  if (Status s = ReadRegularFile(o.scene_path, kMaxSceneBytesToHash, &scene_bytes); !s.ok()) {
+  if (Status s = ReadRegularFile(o.scene_path, kMaxShotSceneBytes, &scene_bytes); !s.ok()) {
     return Fail(ShotExit::kFailure, "cannot read '" + o.scene_path + "': " + s.message());
   }
   // The frames' source, checked before anything is written.
@@ -454,7 +348,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   CacheWriter cache;
   if (!o.cache.empty()) {
     std::string scene_bytes;
-    if (Status s = ReadRegularFile(o.scene_path, kMaxSceneBytesToHash, &scene_bytes); !s.ok()) {
+    if (Status s = ReadRegularFile(o.scene_path, kMaxShotSceneBytes, &scene_bytes); !s.ok()) {
       return Fail(ShotExit::kFailure, "cannot read '" + o.scene_path + "': " + s.message());
     }
     const CacheIdentity identity =
@@ -467,7 +361,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
       if (!from.payload.empty()) {
         State state;
         SamplerState sampler_state;
-        if (Status s = DecodeCheckpoint(from.payload, model, &state, &sampler_state); !s.ok()) {
+        if (Status s = DecodeShotCheckpoint(from.payload, model, &state, &sampler_state); !s.ok()) {
           return Fail(ShotExit::kFailure, s.Prefixed("cache '" + o.cache + "': ").message());
         }
         world.emplace(model, std::move(state));
@@ -531,7 +425,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     const std::int64_t next = sampler->state().next_frame;
     if (every > 0 && next < model.FrameCount() && next - last_checkpoint >= every) {
       PhaseTimer timer(o.profile, Phase::kWrite);
-      write_status = cache.AppendCheckpoint(next, EncodeCheckpoint(world->state(), sampler->state()));
+      write_status = cache.AppendCheckpoint(next, EncodeShotCheckpoint(world->state(), sampler->state()));
       if (!write_status.ok()) return false;
       last_checkpoint = next;
     }

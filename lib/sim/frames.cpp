@@ -1,8 +1,10 @@
 #include "sim/frames.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/bytes.h"
+#include "snapshot/sample_bytes.h"
 
 namespace guidesim {
 namespace {
@@ -27,20 +29,48 @@ FrameSampler::FrameSampler(World& world) : world_(world) {
   const Model& m = world.model();
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     if (m.bodies[i].translation) guided_.push_back(i);
+    if (m.bodies[i].translation || m.bodies[i].rotation_actuator) sampled_.push_back(i);
   }
   state_.trails.resize(guided_.size());
-  if (world.state().step == 0) GatherTrails();  // trails start at t = 0
+  if (world.state().step == 0) GatherStep();  // trails and samples start at t = 0
 }
 
 FrameSampler::FrameSampler(World& world, SamplerState state) : FrameSampler(world) {
   state_ = std::move(state);
 }
 
-// The frame origins of the guided bodies, at a timestep boundary.
-void FrameSampler::GatherTrails() {
+// The frame origins of the guided bodies and their guidance, at a timestep boundary: the
+// telemetry CSV's rows of these bodies (sim/telemetry.cpp), the same numbers.
+void FrameSampler::GatherStep() {
+  const State& st = world_.state();
   for (size_t k = 0; k < guided_.size(); ++k) {
-    if (world_.state().bodies[guided_[k]].active) {
+    if (st.bodies[guided_[k]].active) {
       state_.trails[k].push_back(world_.OriginPosition(guided_[k]));
+    }
+  }
+  for (size_t i : sampled_) {
+    if (!st.bodies[i].active) continue;
+    const GuidanceState& g = st.guidance[i];
+    GuideSample& s = state_.samples.emplace_back();
+    s.body = static_cast<int>(i);
+    s.time = st.time;
+    s.position = world_.OriginPosition(i);
+    s.rotation = st.bodies[i].q;
+    s.has_translation = g.has_translation;
+    if (g.has_translation) {
+      s.target_u = g.target_u;
+      s.target = g.target;
+      s.path_dist = g.path_dist;
+      s.force = g.force;
+      s.force_saturated = g.force_saturated;
+      s.external_force = g.external_force;
+    }
+    s.has_rotation = g.has_rotation;
+    if (g.has_rotation) {
+      s.target_ru = g.target_ru;
+      s.rot_err = g.rot_err;
+      s.torque = g.torque;
+      s.torque_saturated = g.torque_saturated;
     }
   }
 }
@@ -76,17 +106,19 @@ void FrameSampler::MakeSnapshot(std::int64_t frame, const std::vector<BodyState>
     g.trail.swap(state_.trails[k]);
     state_.trails[k].clear();
   }
+  out->samples.swap(state_.samples);
+  state_.samples.clear();
   out->contacts.clear();
   for (const Contact& c : world_.contacts()) {
     if (c.separation > kShownContactSeparation) continue;
-    out->contacts.push_back({0.5 * (c.point_a + c.point_b), c.normal});
+    out->contacts.push_back({0.5 * (c.point_a + c.point_b), c.normal, c.body_a, c.body_b});
   }
   // Deformable pairs touch through their flesh while their cores stay apart: their mark is
   // the centre of pressure of the contact surface.
   for (const FleshPair& p : world_.flesh_pairs()) {
     if (!p.patch.touching) continue;
     const Vec3 n = p.a < p.b ? Vec3(-p.patch.normal) : p.patch.normal;  // first to second body
-    out->contacts.push_back({p.patch.centre_of_pressure, n});
+    out->contacts.push_back({p.patch.centre_of_pressure, n, std::min(p.a, p.b), std::max(p.a, p.b)});
   }
   // The deformed surfaces, at the frame's own (interpolated) poses.
   world_.FleshMeshes(out->poses, &out->meshes);
@@ -118,7 +150,7 @@ bool FrameSampler::Run(std::int64_t last, const std::function<bool(const FrameSn
       }
     });
     if (world_.failed()) return false;  // World::failure() says why; no frame saw the blow-up
-    GatherTrails();
+    GatherStep();
     if (!stop && on_step && !on_step()) stop = true;
   }
   return !stop;
@@ -148,6 +180,8 @@ void EncodeSamplerState(const SamplerState& s, std::string* out) {
       w.F64(p.z());
     }
   }
+  w.U64(s.samples.size());
+  for (const GuideSample& g : s.samples) PutGuideSample(w, g);
 }
 
 Status DecodeSamplerState(std::string_view bytes, const Model& model, SamplerState* out) {
@@ -168,6 +202,14 @@ Status DecodeSamplerState(std::string_view bytes, const Model& model, SamplerSta
     for (Vec3& p : t) {
       const double x = r.F64(), y = r.F64(), z = r.F64();
       p = Vec3(x, y, z);
+    }
+  }
+  s.samples.resize(r.Count(kGuideSampleBytes));
+  for (GuideSample& g : s.samples) {
+    if (!GetGuideSample(r, &g) || g.body < 0 ||
+        g.body >= static_cast<int>(model.bodies.size())) {
+      r.Fail();
+      break;
     }
   }
   if (!r.ok() || !r.AtEnd() || s.next_frame < 0 || s.next_frame > model.FrameCount()) {

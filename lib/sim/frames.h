@@ -3,7 +3,8 @@
 // at time i / fps. Frame times rarely fall on a substep, so the poses are interpolated
 // between the two substeps around them (linear for positions, slerp for orientations): exact
 // at a substep, second-order accurate between. Each frame becomes a FrameSnapshot
-// (snapshot/snapshot.h): the poses and the overlay marks (targets, forces, trails, contacts).
+// (snapshot/snapshot.h): the poses, the overlay marks (targets, forces, trails, contacts) and
+// the guidance samples of the timesteps since the previous frame.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,6 +26,8 @@ struct SamplerState {
   // Per body with a translation actuator (in body order): its frame origin at the end of the
   // timesteps since the last frame (GuideMark::trail).
   std::vector<std::vector<Vec3>> trails;
+  // The guidance samples of the timesteps since the last frame (FrameSnapshot::samples).
+  std::vector<GuideSample> samples;
 };
 void EncodeSamplerState(const SamplerState& state, std::string* out);
 Status DecodeSamplerState(std::string_view bytes, const Model& model, SamplerState* out);
@@ -50,11 +53,13 @@ class FrameSampler {
  private:
   void MakeSnapshot(std::int64_t frame, const std::vector<BodyState>& a,
                     const std::vector<BodyState>& b, double s, FrameSnapshot* out);
-  void GatherTrails();
+  // At a timestep boundary: the trail points and the guidance samples.
+  void GatherStep();
 
   World& world_;
   SamplerState state_;
   std::vector<size_t> guided_;   // bodies with a translation actuator
+  std::vector<size_t> sampled_;  // bodies with a translation or a rotation actuator
   StepProfile* profile_ = nullptr;
 };
 

@@ -126,7 +126,7 @@ TEST_F(CacheTest, WritesAndReadsBackBitForBit) {
 TEST_F(CacheTest, TheFileStartsWithTheFixedPreamble) {
   const std::string bytes = WriteWholeCache(Path());
   EXPECT_EQ(bytes.substr(0, 8), std::string("GREC\x01\x00\x00\x00", 8));
-  EXPECT_EQ(bytes.substr(20, 12), std::string("GSIMCACH\x01\x00\x00\x00", 12));
+  EXPECT_EQ(bytes.substr(20, 12), std::string("GSIMCACH\x02\x00\x00\x00", 12));
   // The end record: type 4, 8 bytes of payload holding 7.
   const auto recs = Records(bytes);
   ASSERT_EQ(recs.size(), 1u + 7u + 3u + 1u);
@@ -161,14 +161,14 @@ TEST_F(CacheTest, AnotherSceneBuildShapeOrVersionIsRefused) {
   EXPECT_EQ(st.message(), c + " was made for 7 frames at 30 fps with 3 bodies, this scene has 8 "
                               "frames at 24 fps with 3 bodies: simulate it again");
 
-  // Format version 2 (the version sits at bytes 28..31, before any checksum is looked at).
+  // Format version 3 (the version sits at bytes 28..31, before any checksum is looked at).
   std::string bytes = ReadAll(path);
-  bytes[28] = 2;
+  bytes[28] = 3;
   WriteAll(path, bytes);
   st = CacheReader::Open(path, MakeIdentity(), &r);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.message(),
-            c + " has format version 2, this guidesim reads version 1: simulate it again");
+            c + " has format version 3, this guidesim reads version 2: simulate it again");
 }
 
 TEST_F(CacheTest, NotACacheEmptyOrMissing) {
@@ -624,7 +624,7 @@ TEST_F(CacheTest, AHostileHeaderIsRefused) {
     std::string p;
     cache_detail::ByteWriter w(&p);
     w.Bytes("GSIMCACH");
-    w.U32(1);
+    w.U32(kCacheFormatVersion);
     w.U32(build_len);
     w.Bytes(build);
     w.U64(1);

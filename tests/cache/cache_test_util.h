@@ -52,6 +52,8 @@ inline std::string Dump(const FrameSnapshot& s) {
   for (const ContactMark& c : s.contacts) {
     v3(c.point);
     v3(c.normal);
+    i(c.body_a);
+    i(c.body_b);
   }
   d += "\nmeshes ";
   i(static_cast<long long>(s.meshes.size()));
@@ -65,6 +67,29 @@ inline std::string Dump(const FrameSnapshot& s) {
       i(t[1]);
       i(t[2]);
     }
+  }
+  d += "\nsamples ";
+  i(static_cast<long long>(s.samples.size()));
+  for (const GuideSample& g : s.samples) {
+    i(g.body);
+    f(g.time);
+    v3(g.position);
+    f(g.rotation.w());
+    f(g.rotation.x());
+    f(g.rotation.y());
+    f(g.rotation.z());
+    i(g.has_translation);
+    f(g.target_u);
+    v3(g.target);
+    f(g.path_dist);
+    v3(g.force);
+    i(g.force_saturated);
+    v3(g.external_force);
+    i(g.has_rotation);
+    f(g.target_ru);
+    f(g.rot_err);
+    v3(g.torque);
+    i(g.torque_saturated);
   }
   return d;
 }
@@ -108,8 +133,33 @@ inline FrameSnapshot MakeSnapshot(std::int64_t frame, int bodies, bool odd_doubl
   for (std::int64_t k = 0; k <= frame % 4; ++k)
     g.trail.push_back(Vec3(static_cast<double>(k), 0.25, -1));
   s.guides.push_back(g);
-  s.contacts.push_back({Vec3(0, 0, 0), Vec3(0, 1, 0)});
-  s.contacts.push_back({Vec3(0.5, -0.0, 7), Vec3(0, 0, -1)});
+  s.contacts.push_back({Vec3(0, 0, 0), Vec3(0, 1, 0), 0, 1});
+  s.contacts.push_back({Vec3(0.5, -0.0, 7), Vec3(0, 0, -1), bodies - 1, 0});
+  // Two timesteps of samples of body 1 (both actuators, the second saturated) and one of
+  // body 0 (translation only).
+  for (int k = 0; k < 2; ++k) {
+    GuideSample a;
+    a.body = 0;
+    a.time = s.time - 0.02 * (1 - k);
+    a.position = Vec3(0.25 * k, -0.0, 1e-310);
+    a.rotation = Quat(0.6, 0, 0.8, 0);
+    a.has_translation = true;
+    a.target_u = 0.125 * static_cast<double>(frame + k);
+    a.target = Vec3(1, 2, 3);
+    a.path_dist = 0.03;
+    a.force = Vec3(-1, 0, 2);
+    a.force_saturated = k == 1;
+    a.external_force = Vec3(0, -9.81, 0);
+    if (k == 1) s.samples.push_back(a);
+    GuideSample b = a;
+    b.body = 1;
+    b.has_rotation = true;
+    b.target_ru = 0.5;
+    b.rot_err = odd_doubles ? QuietNaN(7) : 0.1;
+    b.torque = Vec3(0, 0.5, -0.0);
+    b.torque_saturated = k == 0;
+    s.samples.push_back(b);
+  }
   BodyMesh m;
   m.body = bodies - 1;
   m.mesh.vertices = {Vec3(0, 0, 0), Vec3(1 + 0.1 * static_cast<double>(frame), 0, 0), Vec3(0, 1, 0),

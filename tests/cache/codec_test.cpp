@@ -24,10 +24,12 @@ static_assert(kMaxCacheFrames == limits::kMaxFrames);
 // docs/cache-format.md and to test::Dump, and kCacheFormatVersion bumped: these sizes (x86-64,
 // libstdc++ and libc++ alike) change with any new field, and this test says so.
 TEST(SnapshotCodec, EveryFieldOfTheSnapshotIsEncoded) {
-  EXPECT_EQ(sizeof(FrameSnapshot), 112u) << "a field was added to FrameSnapshot: encode it";
+  EXPECT_EQ(sizeof(FrameSnapshot), 136u) << "a field was added to FrameSnapshot: encode it";
   EXPECT_EQ(sizeof(BodyPose), 80u) << "a field was added to BodyPose: encode it";
   EXPECT_EQ(sizeof(GuideMark), 80u) << "a field was added to GuideMark: encode it";
-  EXPECT_EQ(sizeof(ContactMark), 48u) << "a field was added to ContactMark: encode it";
+  EXPECT_EQ(sizeof(ContactMark), 56u) << "a field was added to ContactMark: encode it";
+  EXPECT_EQ(sizeof(GuideSample), 240u) << "a field was added to GuideSample: encode it "
+                                          "(snapshot/sample_bytes.h)";
   EXPECT_EQ(sizeof(BodyMesh), 56u) << "a field was added to BodyMesh: encode it";
   EXPECT_EQ(sizeof(TriMesh), 48u) << "a field was added to TriMesh: encode it";
 }
@@ -59,7 +61,7 @@ TEST(SnapshotCodec, EmptySnapshotOfAStaticScene) {
   FrameSnapshot s;
   std::string bytes;
   EncodeSnapshot(s, &bytes);
-  EXPECT_EQ(bytes.size(), 8u + 8u + 4 * 4u);
+  EXPECT_EQ(bytes.size(), 8u + 8u + 5 * 4u);
   FrameSnapshot back;
   ASSERT_TRUE(DecodeSnapshot(bytes, 0, &back).ok());
   EXPECT_EQ(Dump(back), Dump(s));
@@ -97,8 +99,46 @@ TEST(SnapshotCodec, ByteLayoutIsLittleEndian) {
             "000000000000f03f"   // w = 1
             "0000000000000000" "0000000000000000" "0000000000000000"  // x y z
             "01"                 // visible
-            "00000000" "00000000" "00000000");  // guides, contacts, meshes
+            "00000000" "00000000" "00000000" "00000000");  // guides, contacts, meshes, samples
   // clang-format on
+}
+
+// A contact mark and a guidance sample, byte for byte (docs/cache-format.md).
+TEST(SnapshotCodec, ContactAndSampleLayout) {
+  FrameSnapshot s;
+  s.poses.resize(3);
+  s.contacts.push_back({Vec3(0, 0, 0), Vec3(0, 1, 0), 2, 0});
+  GuideSample g;
+  g.body = 1;
+  g.time = 0.5;
+  g.has_translation = true;
+  g.force_saturated = true;
+  g.path_dist = 0.25;
+  s.samples.push_back(g);
+  std::string b;
+  EncodeSnapshot(s, &b);
+  const std::size_t poses = 8 + 8 + 4 + 3 * 57 + 4;  // frame, time, poses, guide count
+  ASSERT_EQ(b.size(), poses + 4 + 56 + 4 + 4 + 197);
+  EXPECT_EQ(b.substr(poses + 4 + 48, 8), std::string("\x02\0\0\0\0\0\0\0", 8));  // bodies 2, 0
+  const std::size_t sample = poses + 4 + 56 + 4 + 4;
+  EXPECT_EQ(b.substr(sample, 4), std::string("\x01\0\0\0", 4));                  // body 1
+  EXPECT_EQ(b.substr(sample + 4, 8), std::string("\0\0\0\0\0\0\xe0\x3f", 8));  // 0.5
+  EXPECT_EQ(b[sample + 68], '\x03');  // flags: translation, force saturated
+  FrameSnapshot back;
+  ASSERT_TRUE(DecodeSnapshot(b, 3, &back).ok());
+  EXPECT_EQ(Dump(back), Dump(s));
+  // An unknown flag, a contact of a body with itself, samples out of time order: refused.
+  std::string bad = b;
+  bad[sample + 68] = '\x13';
+  Status st = DecodeSnapshot(bad, 3, &back);
+  EXPECT_EQ(st.message(), "a guidance sample has unknown flags");
+  s.contacts[0].body_b = 2;
+  EXPECT_EQ(ValidateSnapshot(s, 3).message(), "contact 0 names bodies 2 and 2, not two of the 3 bodies");
+  s.contacts[0].body_b = 0;
+  s.samples.push_back(g);
+  s.samples.back().time = 0.25;
+  EXPECT_EQ(ValidateSnapshot(s, 3).message(),
+            "guidance sample 1 is not after the one before it (time, then body order)");
 }
 
 TEST(SnapshotCodec, Crc32IsZlibs) {
