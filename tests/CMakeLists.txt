@@ -20,6 +20,7 @@ add_subdirectory(sim)
 add_subdirectory(deform)
 add_subdirectory(cache)
 add_subdirectory(render)
+add_subdirectory(shot)
 add_subdirectory(io)
 add_subdirectory(app)
 

@@ -1,0 +1,1 @@
+guidesim_test(shot_frame_source_test SOURCES frame_source_test.cpp LIBS guidesim_shot guidesim_scene)
