@@ -22,6 +22,7 @@
 #include "core/hash.h"
 #include "core/profile.h"
 #include "render/renderer.h"
+#include "shot/compare.h"
 #include "shot/shot.h"
 #include "scene/loader.h"
 #include "sim/advice.h"
@@ -369,6 +370,11 @@ int RunRender(const RenderArgs& args) {
     std::cerr << "guidesim render: error: --no-frames needs --video (it would write nothing)\n";
     return kExitUsage;
   }
+  if (!args.compare.empty() && args.compare != kCompareModes) {
+    std::cerr << "guidesim render: error: --compare: expected one of: " << kCompareModes
+              << "; got '" << args.compare << "'\n";
+    return kExitUsage;
+  }
   RenderShotOptions o;
   o.render = RenderOptions::FromModel(m);
   if (args.width) o.render.width = *args.width;
@@ -397,7 +403,7 @@ int RunRender(const RenderArgs& args) {
   o.profile = args.profile ? &profile : nullptr;
   std::optional<StopSignals> stop_signals(std::in_place);  // Ctrl-C, SIGTERM
   o.stop = []() { return g_signal.load(); };
-  const ShotResult r = RenderShot(m, o);
+  const ShotResult r = args.compare.empty() ? RenderShot(m, o) : RenderCompareShot(m, o);
   stop_signals.reset();
   const std::string manifest_path = (r.dir / "manifest.json").string();
   switch (r.exit) {

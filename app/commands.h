@@ -49,6 +49,7 @@ struct RenderArgs {
   bool force = false;            // overwrite a folder made by another shot
   std::string cache;             // render from this simulation cache, not by simulating
   bool profile = false;          // print the per-phase times
+  std::string compare;           // "timed": the guided shot beside the timed keyframes (shot/compare.h)
 };
 
 // `--frames` text: "A:B" (inclusive), "A" (that frame only), "A:" (A to the last frame) or

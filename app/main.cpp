@@ -104,6 +104,10 @@ int main(int argc, char** argv) {
                          "simulating; frames it lacks are simulated from its last checkpoint");
   render_cmd->add_flag("--profile", render.profile,
                        "Print the time of each phase (simulation, snapshot, render, encode, write)");
+  render_cmd->add_option("--compare", render.compare,
+                         "timed: render the guided shot beside the classic keyframe drive (the "
+                         "same actuators, targets moved at constant speed, never waiting), two "
+                         "panels per frame (default folder out/NAME_compare_timed)");
 
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(

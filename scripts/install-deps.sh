@@ -8,6 +8,8 @@ PACKAGES=(
   libeigen3-dev libfcl-dev libccd-dev libassimp-dev libosmesa6-dev libqhull-dev
   libyaml-cpp-dev libpng-dev libcli11-dev zlib1g-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev ffmpeg
+  # render --compare's panel labels: FreeType and the DejaVu Sans font (found at run time).
+  libfreetype-dev fonts-dejavu-core
   # The sanitized build and the fuzz targets (scripts/test.sh, scripts/fuzz.sh): clang 14 with
   # its sanitizer and libFuzzer runtimes, llvm-symbolizer (in llvm) for readable stacks, and
   # ccache to rebuild the three build folders fast.

@@ -94,6 +94,11 @@ struct TranslationActuator {
   double tension = 0;            // Cardinal spline tension, [0, 1)
   bool loop = false;
   std::vector<Vec3> keys;        // world positions the path passes through
+  // Not a scene key: set by `render --compare timed` (shot/compare.h). When set, the target
+  // is the classic keyframe drive's, moved along the path by the clock (control/target.h,
+  // TimedTranslationParam) with this travel time T (unit: s, from the body's spawn_time to
+  // the last key; a loop: one lap), and never waits. Unset: the guided target.
+  std::optional<double> timed_arrival;
   FileLoc loc;
 };
 
@@ -106,6 +111,9 @@ struct RotationActuator {
   std::string relative_to;       // empty, or a body name
   int relative_to_index = -1;    // index into Model::bodies, -1 if none
   std::vector<Quat> keys;        // orientations (worldFromBody, or relative)
+  // Not a scene key: set by `render --compare timed`, as TranslationActuator::timed_arrival
+  // (TimedRotationParam: uniform in the path's parameter).
+  std::optional<double> timed_arrival;
   FileLoc loc;
 };
 

@@ -19,6 +19,7 @@
 #include "render/overlay_builder.h"
 #include "shot/frame_source.h"
 #include "shot/manifest.h"
+#include "shot/shot_folder.h"
 #include "sim/frames.h"
 #include "sim/state_io.h"
 #include "sim/telemetry.h"
@@ -119,36 +120,12 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   }
 
   const bool frames_to_folder = !o.no_frames;
-  FolderLock lock;  // one render at a time in a folder
-  fs::path made;    // the topmost folder this run creates (empty: dir existed)
+  ShotFolder folder;  // made, checked writable and locked before any work
   if (frames_to_folder) {
-    std::error_code ec;
-    for (fs::path p = dir; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
-      made = p;
-      if (p == p.parent_path()) break;
-    }
-    fs::create_directories(dir, ec);
-    if (ec) {
-      return Fail(ShotExit::kFailure,
-                  "cannot create output folder '" + dir.string() + "': " + ec.message());
-    }
-    AtomicFile probe((dir / ".guidesim-write-test").string());
-    if (Status s = probe.Open(); !s.ok()) {
-      return Fail(ShotExit::kFailure,
-                  "output folder '" + dir.string() + "' is not writable: " + s.message());
-    }
-    if (Status s = lock.Acquire(dir.string()); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+    if (Status s = folder.Open(dir); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
   // Nothing was written: remove the folders this run made.
-  auto remove_if_made = [&]() {
-    if (made.empty()) return;
-    lock.Release(/*remove_file=*/true);
-    for (fs::path p = dir;; p = p.parent_path()) {
-      std::error_code ec;
-      fs::remove(p, ec);  // only if empty
-      if (p == made || p.empty() || p == p.parent_path()) break;
-    }
-  };
+  auto remove_if_made = [&]() { folder.RemoveIfMade(); };
   auto fail_clean = [&](ShotExit exit, std::string error) {
     remove_if_made();
     return Fail(exit, std::move(error));
@@ -165,27 +142,12 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   manifest.frame_count = m.FrameCount();
   const fs::path manifest_path = dir / "manifest.json";
   std::map<std::string, std::string> existing;  // frames kept by --resume
-  if (std::error_code ec; frames_to_folder && fs::exists(fs::status(manifest_path, ec))) {
-    std::string text;
-    Status read = ReadRegularFile(manifest_path.string(), kMaxManifestBytes, &text);
-    if (!read.ok()) read = read.Prefixed("cannot read '" + manifest_path.string() + "': ");
-    if (!fs::is_regular_file(fs::status(manifest_path, ec))) {
-      // A folder, FIFO or device: neither readable nor replaceable (read without blocking).
-      return Fail(ShotExit::kFailure, read.message() + ": remove it, or choose another -o");
+  if (frames_to_folder) {
+    std::map<std::string, std::string> same_shot;
+    if (Status s = CheckShotManifest(dir, manifest, o.force, &same_shot); !s.ok()) {
+      return Fail(ShotExit::kFailure, s.message());
     }
-    Manifest old;
-    Status parsed = read.ok() ? Manifest::FromJson(text, &old) : read;
-    if ((!parsed.ok() || !old.SameShot(manifest)) && !o.force) {
-      return Fail(ShotExit::kFailure,
-                  "output folder '" + dir.string() +
-                      "' holds frames of another shot (different scene, guidesim version, fps, "
-                      "size or samples" +
-                      (parsed.ok() ? "" : "; " + parsed.message()) +
-                      "): use --force to overwrite it, or choose another -o");
-    }
-    if (parsed.ok() && old.SameShot(manifest) && o.resume && o.video.empty()) {
-      existing = old.frames;
-    }
+    if (o.resume && o.video.empty()) existing = std::move(same_shot);
   }
   auto write_manifest = [&]() {
     return WriteFileAtomically(manifest_path.string(), manifest.ToJson());

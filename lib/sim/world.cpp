@@ -286,7 +286,10 @@ void World::Target(size_t i) {
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();
     const Quat& q = state_.bodies[i].q;
-    g.target_ru = AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+    // render --compare timed: the clock's target, which never waits (control/target.h).
+    g.target_ru = ra.timed_arrival
+                      ? TimedRotationParam(path, state_.time, body.spawn_time, *ra.timed_arrival)
+                      : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
     g.target_q = (frame * path.Eval(g.target_ru)).normalized();
     g.rot_err = QuatAngleBetween(q, g.target_q);
     g.rotation_settled = touching_[i] && !ra.loop && g.target_ru >= path.MaxParam() &&
@@ -296,7 +299,9 @@ void World::Target(size_t i) {
     const TranslationActuator& ta = *body.translation;
     const CardinalSpline& path = *compiled_.paths[i];
     const Vec3 x = GuidedPosition(i);
-    g.target_u = AdvanceTranslationTarget(path, g.target_u, x, ta.basic_distance).u;
+    g.target_u = ta.timed_arrival
+                     ? TimedTranslationParam(path, state_.time, body.spawn_time, *ta.timed_arrival)
+                     : AdvanceTranslationTarget(path, g.target_u, x, ta.basic_distance).u;
     g.target = path.Eval(g.target_u);
     path.Nearest(x, &g.path_dist);
     g.translation_settled = touching_[i] && !ta.loop && g.target_u >= path.MaxParam() &&

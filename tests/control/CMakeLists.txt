@@ -1,1 +1,2 @@
 guidesim_test(control_test SOURCES target_test.cpp LIBS guidesim_control)
+guidesim_test(control_timed_target_test SOURCES timed_target_test.cpp LIBS guidesim_control)

@@ -15,4 +15,5 @@ guidesim_test(sim_determinism_test SOURCES determinism_test.cpp LIBS guidesim_si
 guidesim_test(sim_contact_softness_test SOURCES contact_softness_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_deformable_test SOURCES deformable_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_advice_test SOURCES advice_test.cpp LIBS guidesim_sim guidesim_scene)
+guidesim_test(sim_timed_target_world_test SOURCES timed_target_world_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_samples_test SOURCES samples_test.cpp LIBS guidesim_sim guidesim_scene)

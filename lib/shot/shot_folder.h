@@ -1,0 +1,39 @@
+#pragma once
+// The output folder of a render (RenderShot, RenderCompareShot): made and locked before any
+// work, removed again if the run wrote nothing into it, and its manifest checked against the
+// shot about to be written. Private to lib/shot.
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "core/atomic_file.h"
+#include "core/status.h"
+#include "shot/manifest.h"
+
+namespace guidesim {
+
+class ShotFolder {
+ public:
+  // Creates `dir` and the parents it lacks, checks that it is writable and locks it (one
+  // render at a time in a folder). Errors: "cannot create output folder 'D': ...", "output
+  // folder 'D' is not writable: ...", or the lock's.
+  Status Open(const std::filesystem::path& dir);
+  // Removes the folders Open made (only those, and only if empty): for a run that wrote
+  // nothing. Releases the lock.
+  void RemoveIfMade();
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  FolderLock lock_;
+  std::filesystem::path dir_;
+  std::filesystem::path made_;  // the topmost folder Open created (empty: dir existed)
+};
+
+// Checks dir/manifest.json, if there is one, against `manifest` (the shot about to be
+// written): a manifest of another shot, or one that cannot be read, is an error unless
+// `force`. When it is the same shot, *same_shot_frames gets the frames it lists (what
+// --resume may keep); else it is left empty.
+Status CheckShotManifest(const std::filesystem::path& dir, const Manifest& manifest, bool force,
+                         std::map<std::string, std::string>* same_shot_frames);
+
+}  // namespace guidesim
