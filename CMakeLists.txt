@@ -79,6 +79,7 @@ add_subdirectory(lib/sim)
 add_subdirectory(lib/deform)
 add_subdirectory(lib/cache)
 add_subdirectory(lib/render)
+add_subdirectory(lib/gltf)
 add_subdirectory(lib/shot)
 add_subdirectory(app)
 

@@ -63,4 +63,15 @@ int RunCheck(const CheckArgs& args);
 int RunSimulate(const SimulateArgs& args);
 int RunRender(const RenderArgs& args);
 
+// guidesim export (app/export.cpp): the shot as a glTF 2.0 file (docs/export.md).
+struct ExportArgs {
+  std::string scene;
+  std::vector<std::string> assets;  // --assets folders, searched for mesh files
+  std::string output;            // -o: a .glb or .gltf file
+  std::string cache;             // read the frames from this simulation cache
+  std::string frames;            // "A:B", "A", "A:" or ":B" (default: every frame)
+  bool quiet = false;            // no progress bar
+};
+int RunExport(const ExportArgs& args);
+
 }  // namespace guidesim

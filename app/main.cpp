@@ -2,6 +2,8 @@
 //   guidesim check SCENE        validate and summarise a scene
 //   guidesim simulate SCENE     run the simulation; telemetry CSV and stats
 //   guidesim render SCENE       simulate and write the PNG frame sequence
+//   guidesim export SCENE       the shot as a glTF 2.0 file (docs/export.md)
+//   guidesim diff REF NEW       compare two frame folders or PNG files
 // Exit status: 0 success, 1 runtime failure, 2 bad input or usage.
 #include <CLI/CLI.hpp>
 
@@ -109,6 +111,27 @@ int main(int argc, char** argv) {
                          "same actuators, targets moved at constant speed, never waiting), two "
                          "panels per frame (default folder out/NAME_compare_timed)");
 
+  ExportArgs export_args;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "Write the shot as a glTF 2.0 file (.glb or .gltf) for Blender, Houdini, ... "
+                "(docs/export.md)");
+  export_cmd->add_option("scene", export_args.scene, "Scene file (YAML, format v1)")->required();
+  export_cmd->add_option("-o,--output", export_args.output,
+                         "Output file: shot.glb (binary) or shot.gltf (JSON, buffer embedded)")
+      ->required();
+  export_cmd->add_option("--assets", export_args.assets,
+                         "Folder searched for mesh files after the scene's folder (repeatable; "
+                         "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
+  export_cmd->add_option("--cache", export_args.cache,
+                         "Read the frames from a simulation cache (simulate --cache) instead of "
+                         "simulating; frames it lacks are simulated from its last checkpoint");
+  export_cmd->add_option("--frames", export_args.frames,
+                         "Frames to export: A:B (inclusive), A, A: or :B; keys keep their times "
+                         "frame / fps");
+  export_cmd->add_flag("-q,--quiet", export_args.quiet,
+                       "No progress bar (it is drawn only on a terminal)");
+
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(
       "diff", "Compare two frame folders (frame_*.png, matched by name) or two PNG files");
@@ -145,5 +168,6 @@ int main(int argc, char** argv) {
   }
   if (*render_cmd) return RunRender(render);
   if (*diff_cmd) return RunDiff(diff);
+  if (*export_cmd) return RunExport(export_args);
   return kExitUsage;
 }

@@ -17,7 +17,8 @@ PACKAGES=(
   # glTF export (guidesim export) and the real clients its tests check it with: tinygltf writes
   # it; Blender 3.4 imports it headless (tests/gltf); the report is looked at in a headless
   # Chromium (tests/report). Node.js runs the Khronos glTF validator (npm package, below).
-  libtinygltf-dev blender chromium
+  # Blender 3.4's glTF importer needs numpy, which Debian's blender package does not pull in.
+  libtinygltf-dev blender python3-numpy chromium
 )
 # Node.js and npm: the machine's own when it has them (a newer Node.js may ship its own npm,
 # which Debian's npm package would conflict with); else Debian's.

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Installs the dependencies, then runs three stages; its exit status is 0 only if all pass:
-#   1. Release build (GCC, warnings as errors) in $BUILD_DIR (default build), the whole CTest suite;
+#   1. Release build (GCC, warnings as errors) in $BUILD_DIR (default build), the whole CTest suite,
+#      with the real clients' checks of what guidesim writes (label "client": the Khronos glTF
+#      validator and Blender 3.4 on every shipped scene's export, -DGUIDESIM_BLENDER_FULL=ON;
+#      Chromium on the report);
 #   2. sanitized build (clang, ASan + UBSan, -DGUIDESIM_SANITIZE=ON) in $ASAN_BUILD_DIR
-#      (default build-asan), the whole suite again, the guidesim binary the tests run included;
+#      (default build-asan), the whole suite again but the "client" tests (they check the files,
+#      which stage 1 did, and take minutes), the guidesim binary the tests run included;
 #   3. each libFuzzer target for $FUZZ_SECONDS (default 60) from the seed corpus (scripts/fuzz.sh,
 #      build folder $FUZZ_BUILD_DIR, default build-fuzz).
 #   scripts/test.sh            everything (CI: bash .ci/run)
@@ -25,7 +29,8 @@ command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cca
 stage() { echo "== test.sh: $* ($(date -u +%H:%M:%S))"; }
 
 stage "1/3 Release build and suite ($BUILD_DIR)"
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGUIDESIM_WERROR=ON "${launcher[@]}" >/dev/null
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGUIDESIM_WERROR=ON \
+  -DGUIDESIM_BLENDER_FULL=ON "${launcher[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" "$@"
 
@@ -43,7 +48,7 @@ if [ "$SANITIZE" != 0 ]; then
     -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
     -DGUIDESIM_SANITIZE=ON -DGUIDESIM_BENCHMARKS=OFF -DGUIDESIM_WERROR=ON "${launcher[@]}" >/dev/null
   cmake --build "$ASAN_BUILD_DIR" -j "$JOBS"
-  (sanitizer_env && ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" "$@")
+  (sanitizer_env && ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE client "$@")
 fi
 
 if [ "$FUZZ_SECONDS" != 0 ]; then

@@ -1,5 +1,6 @@
 #pragma once
-// Triangle meshes for the primitive shapes, in the body frame. Private to lib/render.
+// Triangle meshes for the primitive shapes, in the body frame: what lib/render draws and
+// lib/gltf exports (the two must agree).
 #include <cstdint>
 #include <string>
 #include <vector>
