@@ -81,6 +81,7 @@ add_subdirectory(lib/cache)
 add_subdirectory(lib/render)
 add_subdirectory(lib/gltf)
 add_subdirectory(lib/shot)
+add_subdirectory(lib/report)
 add_subdirectory(app)
 
 if(GUIDESIM_TESTS)

@@ -1,7 +1,7 @@
-add_library(guidesim_app commands.cpp diff.cpp export.cpp)
+add_library(guidesim_app commands.cpp common.cpp diff.cpp export.cpp report.cpp)
 target_include_directories(guidesim_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(guidesim_app PUBLIC guidesim_shot guidesim_render guidesim_sim guidesim_io
-  guidesim_gltf
+  guidesim_gltf guidesim_report
   PRIVATE nlohmann_json::nlohmann_json guidesim_warnings)
 
 add_executable(guidesim main.cpp)

@@ -1,5 +1,7 @@
 #include "app/commands.h"
 
+#include "app/common.h"
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -34,25 +36,6 @@ namespace guidesim {
 namespace {
 
 namespace fs = std::filesystem;
-
-
-// Loads the scene; prints its warnings to stderr; on errors prints them all to stderr and
-// returns nullopt.
-// Mesh files are looked for in the scene's folder, then in `assets`, then in GUIDESIM_ASSETS.
-std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std::string>& assets) {
-  LoadOptions options;
-  options.asset_dirs = assets;
-  if (const char* env = std::getenv("GUIDESIM_ASSETS")) {
-    for (std::string& dir : AssetPathFolders(env)) options.asset_dirs.push_back(std::move(dir));
-  }
-  LoadResult r = LoadScene(path, options);
-  std::cerr << r.diagnostics.FormatWarnings();
-  if (!r.model) {
-    std::cerr << r.diagnostics.Format();
-    return std::nullopt;
-  }
-  return std::move(r.model);
-}
 
 
 const char* ShapeName(ShapeKind k) {
@@ -109,34 +92,6 @@ bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
 
 namespace {
 
-// Set by SIGINT or SIGTERM (the signal's number): the render stops after the current frame,
-// the simulation after the current step.
-std::atomic<int> g_signal{0};
-extern "C" void OnStopSignal(int sig) { g_signal = sig; }
-
-// SIGINT and SIGTERM set g_signal while this lives; the previous handlers come back after.
-class StopSignals {
- public:
-  StopSignals() {
-    g_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = OnStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &int_);
-    sigaction(SIGTERM, &action, &term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &int_, nullptr);
-    sigaction(SIGTERM, &term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction int_ {}, term_ {};
-};
-
-const char* SignalName(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
 
 // "paths,targets" -> overlays; "none" or "" -> no overlays.
 bool ParseOverlays(const std::string& text, std::vector<Overlay>* out, std::string* error) {
@@ -300,7 +255,7 @@ int RunSimulate(const SimulateArgs& args) {
   o.build_id = BuildId();
   o.progress = !args.quiet && Progress::StderrIsTerminal();
   o.profile = args.profile ? &profile : nullptr;
-  o.stop = []() { return g_signal.load(); };
+  o.stop = []() { return StopSignal(); };
   const ShotResult r = SimulateShot(*model, o);
   const long long done = r.steps_done, steps = r.steps;
   std::string kept;
@@ -402,7 +357,7 @@ int RunRender(const RenderArgs& args) {
   StepProfile profile;
   o.profile = args.profile ? &profile : nullptr;
   std::optional<StopSignals> stop_signals(std::in_place);  // Ctrl-C, SIGTERM
-  o.stop = []() { return g_signal.load(); };
+  o.stop = []() { return StopSignal(); };
   const ShotResult r = args.compare.empty() ? RenderShot(m, o) : RenderCompareShot(m, o);
   stop_signals.reset();
   const std::string manifest_path = (r.dir / "manifest.json").string();

@@ -74,4 +74,14 @@ struct ExportArgs {
 };
 int RunExport(const ExportArgs& args);
 
+// guidesim report (app/report.cpp): report.html and report.md of the shot (docs/report.md).
+struct ReportArgs {
+  std::string scene;
+  std::vector<std::string> assets;  // --assets folders, searched for mesh files
+  std::string output;            // -o: the folder (default out/NAME/report)
+  std::string cache;             // read the frames from this simulation cache
+  bool quiet = false;            // no progress bar
+};
+int RunReport(const ReportArgs& args);
+
 }  // namespace guidesim

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/common.h"
 #include "core/atomic_file.h"
 #include "core/progress.h"
 #include "gltf/gltf.h"
@@ -19,31 +20,6 @@
 
 namespace guidesim {
 namespace {
-
-// SIGINT or SIGTERM (the signal's number): the export stops after the current frame.
-std::atomic<int> g_export_signal{0};
-extern "C" void OnExportStopSignal(int sig) { g_export_signal = sig; }
-
-class ExportStopSignals {
- public:
-  ExportStopSignals() {
-    g_export_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = OnExportStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &int_);
-    sigaction(SIGTERM, &action, &term_);
-  }
-  ~ExportStopSignals() {
-    sigaction(SIGINT, &int_, nullptr);
-    sigaction(SIGTERM, &term_, nullptr);
-  }
-  ExportStopSignals(const ExportStopSignals&) = delete;
-  ExportStopSignals& operator=(const ExportStopSignals&) = delete;
-
- private:
-  struct sigaction int_ {}, term_ {};
-};
 
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -58,18 +34,9 @@ int RunExport(const ExportArgs& args) {
               << args.output << "'\n";
     return kExitUsage;
   }
-  LoadOptions load;
-  load.asset_dirs = args.assets;
-  if (const char* env = std::getenv("GUIDESIM_ASSETS")) {
-    for (std::string& dir : AssetPathFolders(env)) load.asset_dirs.push_back(std::move(dir));
-  }
-  LoadResult loaded = LoadScene(args.scene, load);
-  std::cerr << loaded.diagnostics.FormatWarnings();
-  if (!loaded.model) {
-    std::cerr << loaded.diagnostics.Format();
-    return kExitUsage;
-  }
-  const Model& m = *loaded.model;
+  const std::optional<Model> loaded = LoadOrReport(args.scene, args.assets);
+  if (!loaded) return kExitUsage;
+  const Model& m = *loaded;
   int first = 0, last = m.FrameCount() - 1;
   if (!args.frames.empty()) {
     std::string error;
@@ -97,8 +64,8 @@ int RunExport(const ExportArgs& args) {
   o.scene_path = args.scene;
   o.cache = args.cache;
   if (!args.cache.empty()) o.build_id = BuildId();
-  std::optional<ExportStopSignals> stop_signals(std::in_place);
-  o.stop = []() { return g_export_signal.load(); };
+  std::optional<StopSignals> stop_signals(std::in_place);
+  o.stop = []() { return StopSignal(); };
   Progress progress(last + 1, "frames", !args.quiet && Progress::StderrIsTerminal());
   Status frame_status;
   ShotFramesResult result;
@@ -120,7 +87,7 @@ int RunExport(const ExportArgs& args) {
   }
   if (result.signal != 0) {
     std::fprintf(stderr, "guidesim export: interrupted (%s); '%s' not written\n",
-                 result.signal == SIGTERM ? "SIGTERM" : "SIGINT", args.output.c_str());
+                 SignalName(result.signal), args.output.c_str());
     return 128 + result.signal;
   }
   std::string bytes;

@@ -3,6 +3,7 @@
 //   guidesim simulate SCENE     run the simulation; telemetry CSV and stats
 //   guidesim render SCENE       simulate and write the PNG frame sequence
 //   guidesim export SCENE       the shot as a glTF 2.0 file (docs/export.md)
+//   guidesim report SCENE       the shot report, report.html and report.md (docs/report.md)
 //   guidesim diff REF NEW       compare two frame folders or PNG files
 // Exit status: 0 success, 1 runtime failure, 2 bad input or usage.
 #include <CLI/CLI.hpp>
@@ -132,6 +133,23 @@ int main(int argc, char** argv) {
   export_cmd->add_flag("-q,--quiet", export_args.quiet,
                        "No progress bar (it is drawn only on a terminal)");
 
+  ReportArgs report_args;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "Write the shot report: report.html (plots, red flags) and report.md, where the "
+                "guidance strained (docs/report.md)");
+  report_cmd->add_option("scene", report_args.scene, "Scene file (YAML, format v1)")->required();
+  report_cmd->add_option("-o,--output", report_args.output,
+                         "Output folder (default: out/NAME/report, NAME the scene's name)");
+  report_cmd->add_option("--assets", report_args.assets,
+                         "Folder searched for mesh files after the scene's folder (repeatable; "
+                         "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
+  report_cmd->add_option("--cache", report_args.cache,
+                         "Read the frames from a simulation cache (simulate --cache) instead of "
+                         "simulating; frames it lacks are simulated from its last checkpoint");
+  report_cmd->add_flag("-q,--quiet", report_args.quiet,
+                       "No progress bar (it is drawn only on a terminal)");
+
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(
       "diff", "Compare two frame folders (frame_*.png, matched by name) or two PNG files");
@@ -169,5 +187,6 @@ int main(int argc, char** argv) {
   if (*render_cmd) return RunRender(render);
   if (*diff_cmd) return RunDiff(diff);
   if (*export_cmd) return RunExport(export_args);
+  if (*report_cmd) return RunReport(report_args);
   return kExitUsage;
 }

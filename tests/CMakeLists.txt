@@ -1,6 +1,7 @@
-# guidesim_test(NAME SOURCES... LIBS ...): one GoogleTest executable registered with CTest.
+# guidesim_test(NAME SOURCES... LIBS ... [LABELS ...]): one GoogleTest executable registered
+# with CTest (label "client": a real client's check, run by scripts/test.sh's Release stage).
 function(guidesim_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main guidesim_warnings)
   # Shared test helpers live under tests/ (sim/builders.h, sim/run.h, render/scenes.h, ...).
@@ -8,7 +9,12 @@ function(guidesim_test name)
   target_compile_definitions(${name} PRIVATE
     GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GUIDESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  if(T_LABELS)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS "${T_LABELS}")
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)
@@ -20,10 +26,11 @@ add_subdirectory(sim)
 add_subdirectory(deform)
 add_subdirectory(cache)
 add_subdirectory(render)
-add_subdirectory(gltf)
 add_subdirectory(shot)
+add_subdirectory(gltf)
 add_subdirectory(io)
 add_subdirectory(app)
+add_subdirectory(report)
 
 # The image regression set (scripts/regress.sh): shipped scenes against tests/golden/scenes.
 add_test(NAME regress COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regress.sh

@@ -1,7 +1,7 @@
 #pragma once
-// The output folder of a render (RenderShot, RenderCompareShot): made and locked before any
-// work, removed again if the run wrote nothing into it, and its manifest checked against the
-// shot about to be written. Private to lib/shot.
+// The output folder of a render (RenderShot, RenderCompareShot) or a report: made and locked
+// before any work, removed again if the run wrote nothing into it, and (renders) its manifest
+// checked against the shot about to be written.
 #include <filesystem>
 #include <map>
 #include <string>

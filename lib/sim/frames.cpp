@@ -65,6 +65,7 @@ void FrameSampler::GatherStep() {
       s.force_saturated = g.force_saturated;
       s.external_force = g.external_force;
     }
+    s.in_contact = world_.in_contact(i);
     s.has_rotation = g.has_rotation;
     if (g.has_rotation) {
       s.target_ru = g.target_ru;
@@ -138,19 +139,36 @@ bool FrameSampler::Run(std::int64_t last, const std::function<bool(const FrameSn
     if (!on_frame(snapshot)) return false;
   }
   bool stop = false;
+  std::vector<FrameSnapshot> made;  // the frames of this timestep, handed out after it
   while (state_.next_frame <= last && !stop) {
+    made.clear();
+    std::int64_t next = state_.next_frame;
     world_.Step([&](const std::vector<BodyState>& before, double time_before, const State& after) {
-      while (!stop && state_.next_frame <= last &&
-             model.FrameTime(static_cast<int>(state_.next_frame)) <= after.time + eps) {
-        const double s = (model.FrameTime(static_cast<int>(state_.next_frame)) - time_before) /
+      while (next <= last && model.FrameTime(static_cast<int>(next)) <= after.time + eps) {
+        const double s = (model.FrameTime(static_cast<int>(next)) - time_before) /
                          (after.time - time_before);
-        MakeSnapshot(state_.next_frame, before, after.bodies, s, &snapshot);
-        ++state_.next_frame;
-        if (!on_frame(snapshot)) stop = true;
+        MakeSnapshot(next, before, after.bodies, s, &made.emplace_back());
+        ++next;
       }
     });
     if (world_.failed()) return false;  // World::failure() says why; no frame saw the blow-up
     GatherStep();
+    // A frame at the timestep's end shows the state after it: its samples end with that
+    // timestep's (the guidance is computed at the end of the timestep, after the frame was
+    // made), so that the frames' samples are the telemetry up to the last frame's time.
+    if (!made.empty() &&
+        model.FrameTime(static_cast<int>(made.back().frame)) >= world_.state().time - eps) {
+      std::vector<GuideSample>& to = made.back().samples;
+      to.insert(to.end(), state_.samples.begin(), state_.samples.end());
+      state_.samples.clear();
+    }
+    for (const FrameSnapshot& f : made) {
+      ++state_.next_frame;
+      if (!on_frame(f)) {
+        stop = true;
+        break;
+      }
+    }
     if (!stop && on_step && !on_step()) stop = true;
   }
   return !stop;

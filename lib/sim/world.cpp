@@ -57,6 +57,7 @@ void World::Init() {
   const size_t n = compiled_.model.bodies.size();
   poses_.resize(n);
   touching_.assign(n, 0);
+  in_contact_.assign(n, 0);
   query_.margins.resize(n);
   motion_margins_.resize(n);
   query_.pairs_per_shape = kPairsPerShape;
@@ -117,6 +118,7 @@ void World::Step(const SubstepObserver& observer) {
   // checked before its first step too.
   if (!started_ && !CheckHealth()) return;
   started_ = true;
+  std::fill(in_contact_.begin(), in_contact_.end(), 0);
   DetectContacts();
   if (failed()) return;
   // A new substep length h' (a deformable impact's, DetectContacts): symplectic Euler keeps
@@ -471,6 +473,12 @@ void World::Substep(int k) {
     SolveConstraints(/*use_bias=*/false);
     solver_.Restitution(&solver_bodies_);
     state_.contacts_max = std::max(state_.contacts_max, solver_.ActiveCount());
+    for (const SolverContact& c : solver_.contacts()) {
+      if (c.lambda_n > 0) in_contact_[static_cast<size_t>(c.a)] = in_contact_[static_cast<size_t>(c.b)] = 1;
+    }
+    for (const FleshPair& p : flesh_.pairs()) {
+      if (p.patch.touching) in_contact_[static_cast<size_t>(p.a)] = in_contact_[static_cast<size_t>(p.b)] = 1;
+    }
   }
   StoreSolverBodies();
   ++state_.substep;

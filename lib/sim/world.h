@@ -124,6 +124,10 @@ class World {
   // state is then the broken one, for no further use.
   const std::string& failure() const { return state_.failure; }
   bool failed() const { return !state_.failure.empty(); }
+  // Body i was pushed by a contact (a normal impulse of the contact solver) or pressed flesh
+  // at some substep of the last timestep; false before the first (the report's contact
+  // events, GuideSample::in_contact). Read only: nothing in the step depends on it.
+  bool in_contact(size_t i) const { return in_contact_[i] != 0; }
   // Time constant of the sensor's smoothing of external actions (unit: s); see World::Sense.
   static constexpr double kSensorTime = 0.1;
   // Bounds past which a body's motion is taken for a blow-up (unit: m/s, rad/s).
@@ -200,6 +204,7 @@ class World {
   ContactSolver solver_;
   std::vector<SolverBody> solver_bodies_;
   std::vector<char> touching_;   // per body: touched another body in the last timestep
+  std::vector<char> in_contact_; // per body: pushed by a contact during the last timestep
   std::vector<BodyState> before_;  // the bodies before the substep, for the observer
   std::vector<ContactSoftness> softness_;  // per contact, when softness_fn_ is set
   ContactSoftnessFn softness_fn_;

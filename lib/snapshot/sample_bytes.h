@@ -13,9 +13,10 @@ namespace guidesim {
 
 inline constexpr std::size_t kGuideSampleBytes = 4 + 8 + 3 * 8 + 4 * 8 + 1 + 8 + 3 * 8 + 8 +
                                                  3 * 8 + 3 * 8 + 8 + 8 + 3 * 8;  // 197
-// The flags byte: which actuators, which of them saturated. Other bits are refused.
+// The flags byte: which actuators, which of them saturated, contact. Other bits are refused.
 inline constexpr std::uint8_t kSampleHasTranslation = 1, kSampleForceSaturated = 2,
-                              kSampleHasRotation = 4, kSampleTorqueSaturated = 8;
+                              kSampleHasRotation = 4, kSampleTorqueSaturated = 8,
+                              kSampleInContact = 16;
 
 inline void PutGuideSample(ByteWriter& w, const GuideSample& s) {
   auto vec = [&](const Vec3& v) {
@@ -33,7 +34,8 @@ inline void PutGuideSample(ByteWriter& w, const GuideSample& s) {
   w.U8(static_cast<std::uint8_t>((s.has_translation ? kSampleHasTranslation : 0) |
                                  (s.force_saturated ? kSampleForceSaturated : 0) |
                                  (s.has_rotation ? kSampleHasRotation : 0) |
-                                 (s.torque_saturated ? kSampleTorqueSaturated : 0)));
+                                 (s.torque_saturated ? kSampleTorqueSaturated : 0) |
+                                 (s.in_contact ? kSampleInContact : 0)));
   w.F64(s.target_u);
   vec(s.target);
   w.F64(s.path_dist);
@@ -62,7 +64,7 @@ inline bool GetGuideSample(ByteReader& r, GuideSample* s) {
     return false;
   }
   if ((flags & ~(kSampleHasTranslation | kSampleForceSaturated | kSampleHasRotation |
-                 kSampleTorqueSaturated)) != 0) {
+                 kSampleTorqueSaturated | kSampleInContact)) != 0) {
     return false;
   }
   s->body = body;
@@ -71,6 +73,7 @@ inline bool GetGuideSample(ByteReader& r, GuideSample* s) {
   s->force_saturated = (flags & kSampleForceSaturated) != 0;
   s->has_rotation = (flags & kSampleHasRotation) != 0;
   s->torque_saturated = (flags & kSampleTorqueSaturated) != 0;
+  s->in_contact = (flags & kSampleInContact) != 0;
   return true;
 }
 

@@ -53,6 +53,7 @@ struct GuideSample {
   double rot_err = 0;            // angle to the rotation target (unit: rad)
   Vec3 torque{0, 0, 0};          // actuator torque after clamping (unit: N m)
   bool torque_saturated = false; // clamped to max_torque
+  bool in_contact = false;       // pushed by a contact during the timestep ending here
 };
 
 // The surface of a body whose shape changes (deformable bodies), this frame, in the body
@@ -70,8 +71,9 @@ struct FrameSnapshot {
   std::vector<ContactMark> contacts;  // touching contacts, in detection order
   std::vector<BodyMesh> meshes;  // per-frame surfaces, in body order; empty for rigid scenes
   // Every active guided body at the end of every control timestep since the previous
-  // snapshot (the first snapshot: since t = 0, t = 0 included), in time order, then body
-  // order: the concatenation over all frames is the telemetry of the guided bodies.
+  // snapshot up to this frame's time, included (the first snapshot: t = 0), in time order,
+  // then body order: the concatenation over all frames is the telemetry of the guided
+  // bodies up to the last frame's time.
   std::vector<GuideSample> samples;
 };
 

@@ -90,6 +90,7 @@ inline std::string Dump(const FrameSnapshot& s) {
     f(g.rot_err);
     v3(g.torque);
     i(g.torque_saturated);
+    i(g.in_contact);
   }
   return d;
 }
@@ -158,6 +159,7 @@ inline FrameSnapshot MakeSnapshot(std::int64_t frame, int bodies, bool odd_doubl
     b.rot_err = odd_doubles ? QuietNaN(7) : 0.1;
     b.torque = Vec3(0, 0.5, -0.0);
     b.torque_saturated = k == 0;
+    b.in_contact = k == 1;
     s.samples.push_back(b);
   }
   BodyMesh m;

@@ -129,7 +129,7 @@ TEST(SnapshotCodec, ContactAndSampleLayout) {
   EXPECT_EQ(Dump(back), Dump(s));
   // An unknown flag, a contact of a body with itself, samples out of time order: refused.
   std::string bad = b;
-  bad[sample + 68] = '\x13';
+  bad[sample + 68] = '\x23';
   Status st = DecodeSnapshot(bad, 3, &back);
   EXPECT_EQ(st.message(), "a guidance sample has unknown flags");
   s.contacts[0].body_b = 2;

@@ -116,12 +116,15 @@ TEST(GuideSamples, AreTheTelemetryOfTheGuidedBodies) {
   const std::int64_t last = std::min<std::int64_t>(60, m.FrameCount() - 1);
   Collect(m, last, &telemetry, &samples, &frames);
   ASSERT_GT(samples.size(), 10u);
-  // The frames hold the timesteps up to the last frame's time; the telemetry may have the
-  // timestep that passed it (a row per guided body).
-  ASSERT_LE(samples.size(), telemetry.size());
-  ASSERT_LE(telemetry.size() - samples.size(), frames[0].samples.size());
+  // The frames hold the timesteps up to the last frame's time, that one included (frame 60
+  // at 2 s is the end of timestep 100): every row of the telemetry up to 2 s.
+  std::vector<std::string> until_last;
+  for (const std::string& row : telemetry) {
+    if (std::stod(Split(row)[0]) <= frames.back().time + 1e-12) until_last.push_back(row);
+  }
+  ASSERT_EQ(samples.size(), until_last.size());
   for (size_t i = 0; i < samples.size(); ++i) {
-    ASSERT_EQ(samples[i], telemetry[i]) << "sample " << i;
+    ASSERT_EQ(samples[i], until_last[i]) << "sample " << i;
   }
   // Frame 0 holds the state at t = 0 only; each later frame the timesteps since the previous.
   ASSERT_FALSE(frames[0].samples.empty());
@@ -139,8 +142,30 @@ TEST(GuideSamples, ASceneWithAFrameEveryFewTimesteps) {
   ASSERT_FALSE(m.bodies.empty());
   std::vector<std::string> telemetry, samples;
   Collect(m, m.FrameCount() - 1, &telemetry, &samples, nullptr);
-  ASSERT_GT(samples.size(), 10u);
+  // The whole shot: its last frame is its last timestep's end, so every row.
+  ASSERT_EQ(samples.size(), telemetry.size());
   for (size_t i = 0; i < samples.size(); ++i) ASSERT_EQ(samples[i], telemetry[i]) << i;
+}
+
+// The knocked body is hit by the stone: some of its timesteps are in contact, and those are the
+// timesteps whose sensed force jumps (the sensor reads the same flag).
+TEST(GuideSamples, MarkTheTimestepsInContact) {
+  const Model m = Load("scenes/examples/knocked.yaml");
+  World world(m);
+  FrameSampler sampler(world);
+  int in_contact = 0, samples = 0;
+  ASSERT_TRUE(sampler.Run(m.FrameCount() - 1, [&](const FrameSnapshot& f) {
+    for (const GuideSample& s : f.samples) {
+      ++samples;
+      in_contact += s.in_contact ? 1 : 0;
+      if (s.time == 0) {
+        EXPECT_FALSE(s.in_contact);
+      }
+    }
+    return true;
+  }));
+  EXPECT_GT(in_contact, 0);
+  EXPECT_LT(in_contact, samples / 4);  // an impact, not the whole shot
 }
 
 TEST(ContactMarks, NameTheTwoBodiesTouching) {

@@ -1,0 +1,55 @@
+#include "app/common.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <iostream>
+#include <utility>
+
+#include "scene/loader.h"
+
+namespace guidesim {
+namespace {
+
+std::atomic<int> g_signal{0};
+extern "C" void OnStopSignal(int sig) { g_signal = sig; }
+
+}  // namespace
+
+std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std::string>& assets) {
+  LoadOptions options;
+  options.asset_dirs = assets;
+  if (const char* env = std::getenv("GUIDESIM_ASSETS")) {
+    for (std::string& dir : AssetPathFolders(env)) options.asset_dirs.push_back(std::move(dir));
+  }
+  LoadResult r = LoadScene(path, options);
+  std::cerr << r.diagnostics.FormatWarnings();
+  if (!r.model) {
+    std::cerr << r.diagnostics.Format();
+    return std::nullopt;
+  }
+  return std::move(r.model);
+}
+
+StopSignals::StopSignals() {
+  g_signal = 0;
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &int_);
+  sigaction(SIGTERM, &action, &term_);
+}
+
+StopSignals::~StopSignals() {
+  sigaction(SIGINT, &int_, nullptr);
+  sigaction(SIGTERM, &term_, nullptr);
+}
+
+int StopSignal() { return g_signal.load(); }
+
+const char* SignalName(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
+std::string CountOf(long long n, const char* singular, const char* plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural);
+}
+
+}  // namespace guidesim

@@ -1,0 +1,38 @@
+#pragma once
+// What every guidesim subcommand shares: loading the scene (its messages on stderr) and
+// stopping cleanly on SIGINT or SIGTERM.
+#include <csignal>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/model.h"
+
+namespace guidesim {
+
+// Loads the scene; prints its warnings to stderr; on errors prints them all to stderr and
+// returns nullopt (the command exits 2). Mesh files are looked for in the scene's folder,
+// then in `assets`, then in the folders of GUIDESIM_ASSETS.
+std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std::string>& assets);
+
+// While one lives, SIGINT and SIGTERM set StopSignal() (the signal's number) instead of
+// killing the process, so that a command stops after the current frame or step and leaves
+// only whole files; the previous handlers come back when it is destroyed.
+class StopSignals {
+ public:
+  StopSignals();
+  ~StopSignals();
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction int_ {}, term_ {};
+};
+// The signal received since the last StopSignals was made (0: none).
+int StopSignal();
+const char* SignalName(int sig);  // "SIGINT", "SIGTERM"
+
+// "1 guided body", "2 guided bodies": n and the singular or the plural.
+std::string CountOf(long long n, const char* singular, const char* plural);
+
+}  // namespace guidesim
