@@ -60,7 +60,7 @@ bodies:
       rotation:
         max_torque: 120
         alpha: 0.15
-        basic_angle: 1.4             # about 10 rad/s: rolling at 3.7 m/s on a 0.35 m wheel
+        basic_angle: 76              # degrees: alpha x 76 deg / dt = 570 deg/s, about 10 rad/s, rolling at 3.7 m/s on a 0.35 m wheel
         keys:
           - {quaternion: [0.707107, 0.707107, 0.000000, 0.000000]}   # 0 degrees about -Z
           - {quaternion: [0.500000, 0.500000, -0.500000, -0.500000]}   # 90 degrees about -Z

@@ -119,6 +119,19 @@ double Fraction(double t, double t0, double T, bool loop) {
 
 }  // namespace
 
+double PathAngle(const QuatSpline& path, double u) {
+  u = std::clamp(u, 0.0, path.MaxParam());
+  const int n = kAngleChordsPerKey * std::max(1, static_cast<int>(std::ceil(u)));
+  double angle = 0;
+  Quat previous = path.Eval(0);
+  for (int i = 1; i <= n; ++i) {
+    const Quat q = path.Eval(u * i / n);
+    angle += QuatAngleBetween(q, previous);
+    previous = q;
+  }
+  return angle;
+}
+
 double PathLength(const CardinalSpline& path, double u) {
   const double end = path.MaxParam();
   u = std::clamp(u, 0.0, end);

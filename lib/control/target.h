@@ -49,5 +49,10 @@ double PathLength(const CardinalSpline& path, double u);
 // designer wants, and the quaternion spline's own speed between them is what a keyframe
 // player shows. T <= 0 as for translation.
 double TimedRotationParam(const QuatSpline& path, double t, double t0, double T);
+// The angle an orientation path turns through from u = 0 to u (u clamped to [0, MaxParam()];
+// a loop: one lap at MaxParam()), the sum of the angles of kAngleChordsPerKey chords per key
+// interval (unit: rad). With PathLength, what the cruise times of `check` and `report` use.
+inline constexpr int kAngleChordsPerKey = 256;
+double PathAngle(const QuatSpline& path, double u);
 
 }  // namespace guidesim

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "control/target.h"
 #include "math/spline.h"
 #include "report/text.h"
 
@@ -16,34 +17,16 @@ using report_text::Num;
 using report_text::Percent;
 using report_text::Time;
 
+// One implementation of the paths' lengths for the sim's timed targets, check and report
+// (control/target.h).
 double PathArcLength(const TranslationActuator& actuator) {
   const CardinalSpline path(actuator.keys, actuator.tension, actuator.loop);
-  const std::int64_t n =
-      report_limits::kPathChordsPerKey * static_cast<std::int64_t>(std::ceil(path.MaxParam()));
-  const double umax = path.MaxParam();
-  double length = 0;
-  Vec3 previous = path.Eval(0);
-  for (std::int64_t i = 1; i <= n; ++i) {
-    const Vec3 p = path.Eval(umax * static_cast<double>(i) / static_cast<double>(n));
-    length += (p - previous).norm();
-    previous = p;
-  }
-  return length;
+  return PathLength(path, path.MaxParam());
 }
 
 double PathArcLength(const RotationActuator& actuator) {
   const QuatSpline path(actuator.keys, actuator.loop);
-  const std::int64_t n =
-      report_limits::kPathChordsPerKey * static_cast<std::int64_t>(std::ceil(path.MaxParam()));
-  const double umax = path.MaxParam();
-  double length = 0;
-  Quat previous = path.Eval(0);
-  for (std::int64_t i = 1; i <= n; ++i) {
-    const Quat q = path.Eval(umax * static_cast<double>(i) / static_cast<double>(n));
-    length += QuatAngleBetween(q, previous);
-    previous = q;
-  }
-  return length;
+  return PathAngle(path, path.MaxParam());
 }
 
 namespace {

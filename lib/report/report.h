@@ -193,8 +193,9 @@ std::string ReportMarkdown(const ShotReport& report);
 std::string HtmlEscape(const std::string& text);
 std::string MarkdownEscape(const std::string& text);
 
-// The arc length of a key-frame path, from kPathChordsPerKey chords per key interval (one lap
-// for a loop): m for a Cardinal spline, rad (the sum of the chords' angles) for orientations.
+// The arc length of a key-frame path (one lap for a loop): m for a Cardinal spline (Gauss-
+// Legendre, control/target.h PathLength, as the timed targets), rad for orientations (the
+// angles of 256 chords per key interval, PathAngle).
 double PathArcLength(const TranslationActuator& actuator);
 double PathArcLength(const RotationActuator& actuator);
 

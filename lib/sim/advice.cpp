@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "control/target.h"
 #include "deform/contact.h"
 #include "deform/field.h"
 #include "math/spline.h"
@@ -18,20 +19,6 @@ std::string G(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
-}
-
-// The arc length of a path (m), from 64 chords per key interval.
-double PathLength(const TranslationActuator& ta) {
-  const CardinalSpline path(ta.keys, ta.tension, ta.loop);
-  const int n = 64 * static_cast<int>(std::ceil(path.MaxParam()));
-  double length = 0;
-  Vec3 previous = path.Eval(0);
-  for (int i = 1; i <= n; ++i) {
-    const Vec3 p = path.Eval(path.MaxParam() * i / n);
-    length += (p - previous).norm();
-    previous = p;
-  }
-  return length;
 }
 
 }  // namespace
@@ -61,11 +48,29 @@ std::vector<Diagnostic> Advise(const Model& model) {
       }
       const double cruise = ta.alpha * ta.basic_distance / dt;
       if (!ta.loop && cruise > 0 && available > 0) {
-        const double length = PathLength(ta);
+        const CardinalSpline path(ta.keys, ta.tension, ta.loop);
+        const double length = PathLength(path, path.MaxParam());
         if (length / cruise > available) {
           out.push_back({ta.loc, "body '" + b.name + "': at its cruise speed alpha x " +
                                      "basic_distance / timestep = " + G(cruise) + " m/s, its " +
                                      G(length) + " m path takes " + G(length / cruise) +
+                                     " s, longer than the " + G(available) +
+                                     " s the shot gives it: it will not reach its last key"});
+        }
+      }
+    }
+    if (b.rotation_actuator) {
+      // The same for the orientation path: alpha x basic_angle per timestep at most.
+      const RotationActuator& ra = *b.rotation_actuator;
+      const double cruise = ra.alpha * ra.basic_angle / dt;
+      if (!ra.loop && cruise > 0 && available > 0) {
+        const QuatSpline path(ra.keys, ra.loop);
+        const double angle = PathAngle(path, path.MaxParam());
+        if (angle / cruise > available) {
+          out.push_back({ra.loc, "body '" + b.name + "': at its cruise speed alpha x " +
+                                     "basic_angle / timestep = " + G(RadToDeg(cruise)) +
+                                     " deg/s, its " + G(RadToDeg(angle)) +
+                                     " deg orientation path takes " + G(angle / cruise) +
                                      " s, longer than the " + G(available) +
                                      " s the shot gives it: it will not reach its last key"});
         }

@@ -67,3 +67,41 @@ TEST(Advice, EachTroubleIsNamedWithItsNumbersAtItsLine) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// An orientation path the rotation actuator's cruise speed alpha x basic_angle / dt cannot
+// turn through in the shot (the shipped wheel had basic_angle 1.4, meant as radians, read as
+// degrees: 10.5 deg/s for 2250 degrees of keys); and the same path with a basic angle that
+// can: no warning.
+TEST(Advice, AnOrientationPathTooLongForItsCruiseSpeed) {
+  const std::string text = R"(guidesim: 1
+duration: 5
+bodies:
+  - name: wheel
+    shape: {sphere: {radius: 0.3}}
+    mass: 1
+    actuators:
+      rotation:
+        max_torque: 10
+        alpha: 0.15
+        basic_angle: 1.4
+        keys: [{axis: [0, 0, 1], angle: 0}, {axis: [0, 0, 1], angle: 90}, {axis: [0, 0, 1], angle: 180}]
+)";
+  const std::vector<Diagnostic> w = AdviceOf(text);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].loc.line, 8);
+  // 0.15 x 1.4 deg / 0.02 s = 10.5 deg/s; 180 deg of keys (the spline's own turn, within
+  // its chords' error) in 17.1 s.
+  EXPECT_EQ(w[0].message,
+            "body 'wheel': at its cruise speed alpha x basic_angle / timestep = 10.5 deg/s, its "
+            "180 deg orientation path takes 17.1 s, longer than the 5 s the shot gives it: it "
+            "will not reach its last key");
+  std::string fast = text;
+  fast.replace(fast.find("basic_angle: 1.4"), 16, "basic_angle: 10");
+  EXPECT_TRUE(AdviceOf(fast).empty());
+}
+
+}  // namespace
+}  // namespace guidesim
