@@ -5,6 +5,7 @@
 #include <iostream>
 #include <utility>
 
+#include "app/commands.h"
 #include "scene/loader.h"
 
 namespace guidesim {
@@ -47,6 +48,15 @@ StopSignals::~StopSignals() {
 int StopSignal() { return g_signal.load(); }
 
 const char* SignalName(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
+ShotFramesOptions ShotFrames(const std::string& scene, const std::string& cache) {
+  ShotFramesOptions o;
+  o.scene_path = scene;
+  o.cache = cache;
+  if (!cache.empty()) o.build_id = BuildId();
+  o.stop = []() { return StopSignal(); };
+  return o;
+}
 
 std::string CountOf(long long n, const char* singular, const char* plural) {
   return std::to_string(n) + " " + (n == 1 ? singular : plural);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scene/model.h"
+#include "shot/frame_source.h"
 
 namespace guidesim {
 
@@ -31,6 +32,10 @@ class StopSignals {
 // The signal received since the last StopSignals was made (0: none).
 int StopSignal();
 const char* SignalName(int sig);  // "SIGINT", "SIGTERM"
+
+// The frames of `scene`'s shot (ForEachShotFrame): from `cache` when not empty (made by this
+// build), else by simulating; stopped by StopSignal() (a StopSignals must live meanwhile).
+ShotFramesOptions ShotFrames(const std::string& scene, const std::string& cache);
 
 // "1 guided body", "2 guided bodies": n and the singular or the plural.
 std::string CountOf(long long n, const char* singular, const char* plural);

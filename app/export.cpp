@@ -60,12 +60,8 @@ int RunExport(const ExportArgs& args) {
     std::cerr << "guidesim export: error: " << s.message() << "\n";
     return kExitFailure;
   }
-  ShotFramesOptions o;
-  o.scene_path = args.scene;
-  o.cache = args.cache;
-  if (!args.cache.empty()) o.build_id = BuildId();
+  const ShotFramesOptions o = ShotFrames(args.scene, args.cache);
   std::optional<StopSignals> stop_signals(std::in_place);
-  o.stop = []() { return StopSignal(); };
   Progress progress(last + 1, "frames", !args.quiet && Progress::StderrIsTerminal());
   Status frame_status;
   ShotFramesResult result;

@@ -55,12 +55,8 @@ int RunReport(const ReportArgs& args) {
     }
   }
   ReportBuilder builder(m);
-  ShotFramesOptions o;
-  o.scene_path = args.scene;
-  o.cache = args.cache;
-  if (!args.cache.empty()) o.build_id = BuildId();
+  const ShotFramesOptions o = ShotFrames(args.scene, args.cache);
   std::optional<StopSignals> stop_signals(std::in_place);
-  o.stop = []() { return StopSignal(); };
   Progress progress(m.FrameCount(), "frames", !args.quiet && Progress::StderrIsTerminal());
   ShotFramesResult result;
   const Status run = ForEachShotFrame(

@@ -232,14 +232,7 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
     return Fail(exit, std::move(error));
   };
 
-  Manifest manifest;
-  manifest.version = kVersion;
-  manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
-  manifest.fps = m.fps;
-  manifest.width = 2 * W;
-  manifest.height = H;
-  manifest.samples = options.samples;
-  manifest.frame_count = m.FrameCount();
+  Manifest manifest = NewShotManifest(m, scene_bytes, 2 * W, H, options.samples);
   const fs::path manifest_path = dir / "manifest.json";
   if (frames_to_folder) {
     std::map<std::string, std::string> same_shot;  // --resume is refused: not kept

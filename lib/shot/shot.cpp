@@ -132,14 +132,8 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   };
 
   // The folder's manifest: what shot its frames belong to.
-  Manifest manifest;
-  manifest.version = kVersion;
-  manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
-  manifest.fps = m.fps;
-  manifest.width = options.width;
-  manifest.height = options.height;
-  manifest.samples = options.samples;
-  manifest.frame_count = m.FrameCount();
+  Manifest manifest =
+      NewShotManifest(m, scene_bytes, options.width, options.height, options.samples);
   const fs::path manifest_path = dir / "manifest.json";
   std::map<std::string, std::string> existing;  // frames kept by --resume
   if (frames_to_folder) {

@@ -2,7 +2,9 @@
 
 #include <system_error>
 
+#include "core/hash.h"
 #include "core/regular_file.h"
+#include "guidesim/version.h"
 
 namespace guidesim {
 
@@ -33,6 +35,19 @@ void ShotFolder::RemoveIfMade() {
     fs::remove(p, ec);  // only if empty
     if (p == made_ || p.empty() || p == p.parent_path()) break;
   }
+}
+
+Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
+                         int height, int samples) {
+  Manifest manifest;
+  manifest.version = kVersion;
+  manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
+  manifest.fps = model.fps;
+  manifest.width = width;
+  manifest.height = height;
+  manifest.samples = samples;
+  manifest.frame_count = model.FrameCount();
+  return manifest;
 }
 
 Status CheckShotManifest(const fs::path& dir, const Manifest& manifest, bool force,

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/status.h"
+#include "scene/model.h"
 #include "shot/manifest.h"
 
 namespace guidesim {
@@ -28,6 +29,11 @@ class ShotFolder {
   std::filesystem::path dir_;
   std::filesystem::path made_;  // the topmost folder Open created (empty: dir existed)
 };
+
+// The manifest of a shot about to be rendered (no frames yet): guidesim's version, the hash of
+// the scene file's bytes, the fps, the frames' size and multisampling, the frame count.
+Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
+                         int height, int samples);
 
 // Checks dir/manifest.json, if there is one, against `manifest` (the shot about to be
 // written): a manifest of another shot, or one that cannot be read, is an error unless

@@ -1,7 +1,10 @@
 // The overlay builder fed by the simulation's snapshots (sim/frames.h) gives, frame for
 // frame, the overlay the app's builder made from the World before the snapshot stage: the
 // same paths, targets, forces, trails and touching contacts, bit for bit. That former
-// builder is written out here as the reference, from the World's state at each frame.
+// builder is written out here as the reference, from the World's state at each frame. (The
+// sampler hands a timestep's frames out once the timestep is over, when the World has
+// computed the next timestep's guidance: the reference keeps the guidance of the timestep's
+// start, which is what the frames inside it were made with.)
 // All tests sit in the suite `render_overlay_builder_sim` (`ctest -R render` selects them).
 #include <gtest/gtest.h>
 
@@ -37,6 +40,7 @@ class FormerOverlayBuilder {
     Step();
   }
   void Step() {
+    guidance_ = world_.state().guidance;  // for the frames of the next timestep
     for (size_t k = 0; k < guided_.size(); ++k) {
       if (world_.state().bodies[guided_[k]].active) {
         history_[k].push_back(world_.OriginPosition(guided_[k]));
@@ -51,7 +55,7 @@ class FormerOverlayBuilder {
     for (size_t k = 0; k < guided_.size(); ++k) {
       const size_t i = guided_[k];
       if (!s.bodies[i].active) continue;
-      const GuidanceState& g = s.guidance[i];
+      const GuidanceState& g = guidance_[i];
       data_.targets.push_back(g.target);
       data_.trails[k] = history_[k];
       data_.trails[k].push_back(poses[i].position);
@@ -69,6 +73,7 @@ class FormerOverlayBuilder {
   const World& world_;
   std::vector<size_t> guided_;
   std::vector<std::vector<Vec3>> history_;
+  std::vector<GuidanceState> guidance_;
   OverlayData data_;
 };
 
