@@ -41,8 +41,11 @@ class FrameSampler {
 
   // Steps the world until frame `last` (inclusive) has been made, calling on_frame for every
   // frame from state().next_frame on, in order; on_step (optional) after every timestep,
-  // between frames (where a checkpoint may be taken). False when a callback returns false or
-  // the world fails (World::failure() says why; no snapshot ever shows the broken state).
+  // between frames (where a checkpoint may be taken). The frames inside a timestep are made
+  // at their substeps but handed to on_frame once the timestep is over (so that a frame at
+  // its end carries that timestep's guidance sample): on_frame reads the snapshot, not the
+  // World. False when a callback returns false or the world fails (World::failure() says
+  // why; no snapshot ever shows the broken state).
   bool Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,
            const std::function<bool()>& on_step = nullptr);
 
