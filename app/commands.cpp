@@ -368,7 +368,13 @@ int RunRender(const RenderArgs& args) {
       if (!r.note.empty()) std::cerr << "guidesim render: " << r.note << "\n";
       return r.exit == ShotExit::kUsage ? kExitUsage : kExitFailure;
     case ShotExit::kInterrupted:
-      if (r.listed > 0) {
+      if (r.listed > 0 && !args.compare.empty()) {
+        // --compare has no --resume (each run measures the guided arrivals again).
+        std::fprintf(stderr,
+                     "guidesim render: interrupted (%s) after %d frames; %s lists them "
+                     "(--compare has no --resume: rerun it to render the rest)\n",
+                     SignalName(r.signal), r.written, manifest_path.c_str());
+      } else if (r.listed > 0) {
         std::fprintf(stderr,
                      "guidesim render: interrupted (%s) after %d frames (%d written, %d kept by "
                      "--resume); %s is valid: rerun with --resume to go on\n",
