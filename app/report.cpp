@@ -45,15 +45,6 @@ int RunReport(const ReportArgs& args) {
     std::cerr << "guidesim report: error: " << s.message() << "\n";
     return kExitFailure;
   }
-  const std::string html_path = (dir / "report.html").string();
-  const std::string md_path = (dir / "report.md").string();
-  AtomicFile html_file(html_path), md_file(md_path);
-  for (AtomicFile* f : {&html_file, &md_file}) {
-    if (Status s = f->Open(); !s.ok()) {
-      std::cerr << "guidesim report: error: " << s.message() << "\n";
-      return kExitFailure;
-    }
-  }
   ReportBuilder builder(m);
   const ShotFramesOptions o = ShotFrames(args.scene, args.cache);
   std::optional<StopSignals> stop_signals(std::in_place);
@@ -80,6 +71,17 @@ int RunReport(const ReportArgs& args) {
                  SignalName(result.signal));
     folder.RemoveIfMade();
     return 128 + result.signal;
+  }
+  // The files are opened only now (the folder was checked writable): a run that fails before
+  // leaves no temporary file, so the folder it made can go.
+  const std::string html_path = (dir / "report.html").string();
+  const std::string md_path = (dir / "report.md").string();
+  AtomicFile html_file(html_path), md_file(md_path);
+  for (AtomicFile* f : {&html_file, &md_file}) {
+    if (Status s = f->Open(); !s.ok()) {
+      std::cerr << "guidesim report: error: " << s.message() << "\n";
+      return kExitFailure;
+    }
   }
   const ShotReport report = builder.Build();
   const std::string html = ReportHtml(report);

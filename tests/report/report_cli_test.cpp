@@ -79,12 +79,12 @@ TEST_F(ReportCliTest, FromACacheTheSameBytes) {
   ASSERT_EQ(b.status, 0) << b.err;
   EXPECT_EQ(Slurp(dir_ / "a" / "report.html"), Slurp(dir_ / "b" / "report.html"));
   EXPECT_EQ(Slurp(dir_ / "a" / "report.md"), Slurp(dir_ / "b" / "report.md"));
-  // Another scene's cache is refused (exit 1), nothing written.
+  // Another scene's cache is refused (exit 1), nothing written: not even the folder it made.
   const CmdResult c = Guidesim("report " + Scene("scenes/examples/too_weak.yaml") + " -o " +
                                ShellQuote((dir_ / "c").string()) + " --cache " + ShellQuote(cache));
   EXPECT_EQ(c.status, 1) << c.err;
   EXPECT_NE(c.err.find("guidesim report: error: "), std::string::npos) << c.err;
-  EXPECT_FALSE(fs::exists(dir_ / "c" / "report.html"));
+  EXPECT_FALSE(fs::exists(dir_ / "c"));
 }
 
 TEST_F(ReportCliTest, SceneErrorsExit2AndWriteNothing) {
