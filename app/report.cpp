@@ -46,7 +46,8 @@ int RunReport(const ReportArgs& args) {
     return kExitFailure;
   }
   ReportBuilder builder(m);
-  const ShotFramesOptions o = ShotFrames(args.scene, args.cache);
+  ShotFramesOptions o = ShotFrames(args.scene, args.cache);
+  o.meshes = false;  // the report draws no surface
   std::optional<StopSignals> stop_signals(std::in_place);
   Progress progress(m.FrameCount(), "frames", !args.quiet && Progress::StderrIsTerminal());
   ShotFramesResult result;

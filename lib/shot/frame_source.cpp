@@ -111,6 +111,7 @@ Status ForEachShotFrame(const Model& model, const ShotFramesOptions& o, std::int
   } else {
     source.StartSimulation();
   }
+  source.SetMakeMeshes(o.meshes);
   bool stopped = false;
   Status status = source.Run(
       last,

@@ -38,6 +38,11 @@ class FrameSource {
                    std::string* note);
   // Or: every frame by simulating from t = 0.
   void StartSimulation();
+  // Whether simulated frames get the deformed surfaces (FrameSampler::SetMakeMeshes); call
+  // after OpenCache or StartSimulation.
+  void SetMakeMeshes(bool make) {
+    if (sampler_) sampler_->SetMakeMeshes(make);
+  }
 
   // Calls on_frame for frames 0..last in order. *stopped: on_frame returned false.
   Status Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,
@@ -61,6 +66,9 @@ struct ShotFramesOptions {
   std::string build_id;          // what the cache must have been made by (BuildId())
   std::function<int()> stop;     // polled after each frame: a signal's number stops the run
   StepProfile* profile = nullptr;
+  // false: the simulated frames have no deformed surfaces (FrameSnapshot::meshes), for a
+  // reader that does not draw them (frames read from a cache keep theirs).
+  bool meshes = true;
 };
 
 struct ShotFramesResult {

@@ -122,7 +122,11 @@ void FrameSampler::MakeSnapshot(std::int64_t frame, const std::vector<BodyState>
     out->contacts.push_back({p.patch.centre_of_pressure, n, std::min(p.a, p.b), std::max(p.a, p.b)});
   }
   // The deformed surfaces, at the frame's own (interpolated) poses.
-  world_.FleshMeshes(out->poses, &out->meshes);
+  if (make_meshes_) {
+    world_.FleshMeshes(out->poses, &out->meshes);
+  } else {
+    out->meshes.clear();
+  }
 }
 
 bool FrameSampler::Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,

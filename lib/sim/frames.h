@@ -52,6 +52,9 @@ class FrameSampler {
   const SamplerState& state() const { return state_; }
   // The time the phase "snapshot" of the world's profile counts (World::SetProfile).
   void SetProfile(StepProfile* profile) { profile_ = profile; }
+  // Whether the snapshots get the deformed surfaces (FrameSnapshot::meshes; default true). A
+  // reader that never draws them (the report) skips their cost; nothing else changes.
+  void SetMakeMeshes(bool make) { make_meshes_ = make; }
 
  private:
   void MakeSnapshot(std::int64_t frame, const std::vector<BodyState>& a,
@@ -64,6 +67,7 @@ class FrameSampler {
   std::vector<size_t> guided_;   // bodies with a translation actuator
   std::vector<size_t> sampled_;  // bodies with a translation or a rotation actuator
   StepProfile* profile_ = nullptr;
+  bool make_meshes_ = true;
 };
 
 // The poses of every body with the bodies in `bodies`.

@@ -113,5 +113,35 @@ TEST_F(FrameSourceTest, AStopRequestStopsAfterTheFrame) {
   EXPECT_EQ(result.signal, 15);
 }
 
+// Frames without the deformed surfaces (what the report asks for): no per-frame mesh, all
+// else the same bit for bit.
+TEST(FrameSource, FramesWithoutMeshesAreTheSameButForThem) {
+  const std::string scene = std::string(GUIDESIM_SOURCE_DIR) + "/scenes/examples/squash.yaml";
+  LoadResult r = LoadScene(scene);
+  ASSERT_TRUE(r.model) << r.diagnostics.Format();
+  ShotFramesOptions with, without;
+  with.scene_path = without.scene_path = scene;
+  without.meshes = false;
+  std::vector<FrameSnapshot> a, b;
+  ShotFramesResult result;
+  ASSERT_TRUE(ForEachShotFrame(*r.model, with, -1, [&](const FrameSnapshot& f) {
+                a.push_back(f);
+                return true;
+              }, &result).ok());
+  ASSERT_TRUE(ForEachShotFrame(*r.model, without, -1, [&](const FrameSnapshot& f) {
+                b.push_back(f);
+                return true;
+              }, &result).ok());
+  ASSERT_EQ(a.size(), b.size());
+  size_t meshes = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    meshes += a[i].meshes.size();
+    EXPECT_TRUE(b[i].meshes.empty()) << "frame " << i;
+    a[i].meshes.clear();
+    ASSERT_EQ(test::Dump(a[i]), test::Dump(b[i])) << "frame " << i;
+  }
+  EXPECT_GT(meshes, 0u);  // the balls land: there were surfaces to leave out
+}
+
 }  // namespace
 }  // namespace guidesim
