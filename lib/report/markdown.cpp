@@ -8,16 +8,12 @@
 namespace guidesim {
 
 std::string MarkdownEscape(const std::string& text) {
+  // The HTML entities (Markdown passes HTML through), then Markdown's own marks.
   std::string out;
   out.reserve(text.size());
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
       case '|': case '\\': case '`': case '*': case '_': case '[': case ']': case '#':
         out += '\\';
         out += c;
@@ -27,7 +23,7 @@ std::string MarkdownEscape(const std::string& text) {
         if (i == 0) out += '\\';
         out += c;
         break;
-      default: out += c;
+      default: out += HtmlEscape(std::string(1, c));
     }
   }
   return out;

@@ -271,16 +271,8 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
   result.last = last;
   Progress progress(static_cast<long>(last - first + 1), "frames", o.progress);
   FrameWriter writer(o.encode_threads);
-  std::map<std::string, std::string> submitted;
-  auto collect_written = [&]() {
-    for (const std::string& path : writer.TakeWritten()) {
-      const std::string name = fs::path(path).filename().string();
-      if (auto it = submitted.find(name); it != submitted.end()) {
-        manifest.frames[name] = it->second;
-        submitted.erase(it);
-      }
-    }
-  };
+  ManifestFrames submitted;  // being written, listed once whole (shot/shot_folder.h)
+  auto collect_written = [&]() { submitted.Collect(writer, &manifest); };
   auto stop_signal = [&]() { return o.stop ? o.stop() : 0; };
   Status frame_status;
   FrameSnapshot a, b;
@@ -330,7 +322,7 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(a.frame));
     if (frames_to_folder) {
-      submitted[name] = HashHex(HashPoses(a.poses) ^ (HashPoses(b.poses) * 0x9e3779b97f4a7c15ULL));
+      submitted.Submit(name, HashHex(HashPoses(a.poses) ^ (HashPoses(b.poses) * 0x9e3779b97f4a7c15ULL)));
       if (!writer.Submit((dir / name).string(), std::move(image))) break;
     }
     ++result.written;

@@ -169,16 +169,8 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   // Simulation and rendering here; encoding and writing on the writer's threads, overlapping.
   FrameWriter writer(o.encode_threads);
   // The manifest lists only frames whole on disk: those the writer has finished.
-  std::map<std::string, std::string> submitted;  // file name -> state hash, being written
-  auto collect_written = [&]() {
-    for (const std::string& path : writer.TakeWritten()) {
-      const std::string name = fs::path(path).filename().string();
-      if (auto it = submitted.find(name); it != submitted.end()) {
-        manifest.frames[name] = it->second;
-        submitted.erase(it);
-      }
-    }
-  };
+  ManifestFrames submitted;  // being written, listed once whole (shot/shot_folder.h)
+  auto collect_written = [&]() { submitted.Collect(writer, &manifest); };
   auto stop_signal = [&]() { return o.stop ? o.stop() : 0; };
   Status frame_status;
   bool stopped = false;
@@ -220,7 +212,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
     }
     // Moved, not copied: the renderer makes a new buffer for the next frame.
     if (frames_to_folder) {
-      submitted[name] = state_hash;
+      submitted.Submit(name, state_hash);
       if (!writer.Submit((dir / name).string(), std::move(image))) return false;
     }
     ++result.written;

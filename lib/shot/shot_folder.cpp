@@ -37,6 +37,16 @@ void ShotFolder::RemoveIfMade() {
   }
 }
 
+void ManifestFrames::Collect(FrameWriter& writer, Manifest* manifest) {
+  for (const std::string& path : writer.TakeWritten()) {
+    const std::string name = fs::path(path).filename().string();
+    if (auto it = submitted_.find(name); it != submitted_.end()) {
+      manifest->frames[name] = it->second;
+      submitted_.erase(it);
+    }
+  }
+}
+
 Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
                          int height, int samples) {
   Manifest manifest;

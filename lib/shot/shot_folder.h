@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/status.h"
+#include "io/frame_writer.h"
 #include "scene/model.h"
 #include "shot/manifest.h"
 
@@ -34,6 +35,19 @@ class ShotFolder {
 // the scene file's bytes, the fps, the frames' size and multisampling, the frame count.
 Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
                          int height, int samples);
+
+// The frames handed to a FrameWriter, listed in the manifest only once they are whole on disk.
+class ManifestFrames {
+ public:
+  void Submit(const std::string& file_name, const std::string& state_hash) {
+    submitted_[file_name] = state_hash;
+  }
+  // Moves the frames the writer has finished into manifest->frames.
+  void Collect(FrameWriter& writer, Manifest* manifest);
+
+ private:
+  std::map<std::string, std::string> submitted_;  // file name -> state hash, being written
+};
 
 // Checks dir/manifest.json, if there is one, against `manifest` (the shot about to be
 // written): a manifest of another shot, or one that cannot be read, is an error unless
