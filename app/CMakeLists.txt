@@ -1,4 +1,4 @@
-add_library(guidesim_app commands.cpp common.cpp diff.cpp export.cpp report.cpp)
+add_library(guidesim_app commands.cpp common.cpp diff.cpp export.cpp merge.cpp report.cpp)
 target_include_directories(guidesim_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(guidesim_app PUBLIC guidesim_shot guidesim_render guidesim_sim guidesim_io
   guidesim_gltf guidesim_report

@@ -25,6 +25,7 @@
 #include "core/profile.h"
 #include "render/renderer.h"
 #include "shot/compare.h"
+#include "shot/shot_folder.h"
 #include "shot/shot.h"
 #include "scene/loader.h"
 #include "sim/advice.h"
@@ -330,6 +331,15 @@ int RunRender(const RenderArgs& args) {
               << "; got '" << args.compare << "'\n";
     return kExitUsage;
   }
+  if (args.chunk && !args.video.empty()) {
+    std::cerr << "guidesim render: error: --chunk makes no video: 'guidesim merge --video' "
+                 "makes it from all the chunks' frames\n";
+    return kExitUsage;
+  }
+  if (args.chunk && !args.compare.empty()) {
+    std::cerr << "guidesim render: error: --chunk and --compare cannot be combined\n";
+    return kExitUsage;
+  }
   RenderShotOptions o;
   o.render = RenderOptions::FromModel(m);
   if (args.width) o.render.width = *args.width;
@@ -351,6 +361,7 @@ int RunRender(const RenderArgs& args) {
   o.encode_threads = args.encode_threads;
   o.resume = args.resume;
   o.force = args.force;
+  o.chunk = args.chunk;
   o.cache = args.cache;
   if (!args.cache.empty()) o.build_id = BuildId();
   o.progress = !args.quiet && Progress::StderrIsTerminal();
@@ -360,7 +371,9 @@ int RunRender(const RenderArgs& args) {
   o.stop = []() { return StopSignal(); };
   const ShotResult r = args.compare.empty() ? RenderShot(m, o) : RenderCompareShot(m, o);
   stop_signals.reset();
-  const std::string manifest_path = (r.dir / "manifest.json").string();
+  const std::string manifest_path =
+      (args.chunk ? r.dir / kChunksFolder / ChunkManifestName(first, last) : r.dir / "manifest.json")
+          .string();
   switch (r.exit) {
     case ShotExit::kUsage:
     case ShotExit::kFailure:
@@ -396,11 +409,13 @@ int RunRender(const RenderArgs& args) {
     std::printf("wrote %s (%d frames) in %.2f s (%.2f fps)\n", args.video.c_str(), r.written,
                 r.wall, fps);
   } else {
-    std::printf("wrote %d frames%s (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
-                "(%.2f fps)\n",
-                r.written, r.kept ? (", kept " + std::to_string(r.kept) + " by --resume").c_str() : "",
+    std::printf("wrote %s%s (frame_%05d.png .. frame_%05d.png) to %s%s%s in %.2f s "
+                "(%.2f fps)%s\n",
+                CountOf(r.written, "frame", "frames").c_str(),
+                r.kept ? (", kept " + std::to_string(r.kept) + " by --resume").c_str() : "",
                 first, last, r.dir.string().c_str(), args.video.empty() ? "" : " and ",
-                args.video.c_str(), r.wall, fps);
+                args.video.c_str(), r.wall, fps,
+                args.chunk ? ("; listed in " + manifest_path).c_str() : "");
   }
   if (args.profile) PrintProfile("render", profile);
   return kExitOk;

@@ -50,6 +50,7 @@ struct RenderArgs {
   std::string cache;             // render from this simulation cache, not by simulating
   bool profile = false;          // print the per-phase times
   std::string compare;           // "timed": the guided shot beside the timed keyframes (shot/compare.h)
+  bool chunk = false;            // one chunk of a farm render (shot/shot.h, docs/farm.md)
 };
 
 // `--frames` text: "A:B" (inclusive), "A" (that frame only), "A:" (A to the last frame) or
@@ -83,5 +84,17 @@ struct ReportArgs {
   bool quiet = false;            // no progress bar
 };
 int RunReport(const ReportArgs& args);
+
+// guidesim merge (app/merge.cpp): a farm render's finishing step (shot/merge.h, docs/farm.md).
+struct MergeArgs {
+  std::string scene;
+  std::vector<std::string> assets;  // --assets folders, searched for mesh files
+  std::string output;            // -o: the shot's folder (default out/NAME)
+  std::string frames;            // the frames that must be there (default: every frame)
+  std::string video;             // also encode this video from the frames
+  bool force = false;            // drop manifests of another shot
+  bool quiet = false;            // no progress bar
+};
+int RunMerge(const MergeArgs& args);
 
 }  // namespace guidesim

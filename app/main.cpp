@@ -107,6 +107,10 @@ int main(int argc, char** argv) {
                          "simulating; frames it lacks are simulated from its last checkpoint");
   render_cmd->add_flag("--profile", render.profile,
                        "Print the time of each phase (simulation, snapshot, render, encode, write)");
+  render_cmd->add_flag("--chunk", render.chunk,
+                       "One chunk of a farm render: --frames A:B into the folder while other "
+                       "chunks render theirs into it; listed in DIR/chunks/, merged by "
+                       "'guidesim merge' (docs/farm.md)");
   render_cmd->add_option("--compare", render.compare,
                          "timed: render the guided shot beside the classic keyframe drive (the "
                          "same actuators, targets moved at constant speed, never waiting), two "
@@ -150,6 +154,28 @@ int main(int argc, char** argv) {
   report_cmd->add_flag("-q,--quiet", report_args.quiet,
                        "No progress bar (it is drawn only on a terminal)");
 
+  MergeArgs merge;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge", "Finish a farm render: check the frames its chunks (render --chunk) wrote, "
+               "merge their lists into manifest.json, make the video (docs/farm.md)");
+  merge_cmd->add_option("scene", merge.scene, "Scene file (YAML, format v1)")->required();
+  merge_cmd->add_option("-o,--output", merge.output,
+                        "The shot's folder (default: out/NAME, NAME the scene's name)");
+  merge_cmd->add_option("--assets", merge.assets,
+                        "Folder searched for mesh files after the scene's folder (repeatable; "
+                        "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
+  merge_cmd->add_option("--frames", merge.frames,
+                        "The frames that must be there: A:B (inclusive), A, A: or :B (default: "
+                        "every frame)");
+  merge_cmd->add_option("--video", merge.video,
+                        "Also encode the frames into a video (.mp4, .webm or .gif) with ffmpeg");
+  merge_cmd->add_flag("--force", merge.force,
+                      "Drop manifests of another shot (scene, version or size) instead of "
+                      "refusing");
+  merge_cmd->add_flag("-q,--quiet", merge.quiet,
+                      "No progress bar (it is drawn only on a terminal)");
+
   DiffArgs diff;
   CLI::App* diff_cmd = app.add_subcommand(
       "diff", "Compare two frame folders (frame_*.png, matched by name) or two PNG files");
@@ -188,5 +214,6 @@ int main(int argc, char** argv) {
   if (*diff_cmd) return RunDiff(diff);
   if (*export_cmd) return RunExport(export_args);
   if (*report_cmd) return RunReport(report_args);
+  if (*merge_cmd) return RunMerge(merge);
   return kExitUsage;
 }

@@ -58,15 +58,18 @@ Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
 
 FolderLock::~FolderLock() { Release(); }
 
-Status FolderLock::Acquire(const std::string& folder) {
+Status FolderLock::Acquire(const std::string& folder, Mode mode, const std::string& file_name,
+                           const std::string& what) {
   Release();
-  path_ = (folder.empty() ? std::string(".") : folder) + "/" + kLockFileName;
+  const std::string subject = what.empty() ? "output folder '" + folder + "'" : what;
+  path_ = (folder.empty() ? std::string(".") : folder) + "/" + file_name;
   const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) {
-    return Status::Error("cannot lock output folder '" + folder + "': cannot open '" + path_ +
+    return Status::Error("cannot lock " + subject + ": cannot open '" + path_ +
                          "': " + std::strerror(errno));
   }
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+  const bool exclusive = mode == Mode::kExclusive;
+  if (::flock(fd, (exclusive ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
     const int e = errno;
     std::string holder;
     if (e == EWOULDBLOCK) {
@@ -76,29 +79,47 @@ Status FolderLock::Acquire(const std::string& folder) {
     }
     ::close(fd);
     if (e != EWOULDBLOCK) {
-      return Status::Error("cannot lock output folder '" + folder + "': " + std::strerror(e));
+      return Status::Error("cannot lock " + subject + ": " + std::strerror(e));
     }
-    return Status::Error("output folder '" + folder + "' is in use by another guidesim" +
-                         (holder.empty() ? std::string() : " (process " + holder + ")") +
+    // No process id: the holders are shared ones (the chunks of a farm render).
+    return Status::Error(subject + " is in use by another guidesim" +
+                         (holder.empty() ? std::string(exclusive ? " (a render or the chunks of a farm render)" : "")
+                                         : " (process " + holder + ")") +
                          ": wait for it to finish, or choose another -o");
   }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd, 0) != 0 ||
-      ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    const std::string e = std::strerror(errno);
-    ::close(fd);
-    return Status::Error("cannot lock output folder '" + folder + "': cannot write '" + path_ +
-                         "': " + e);
+  if (exclusive) {
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd, 0) != 0 ||
+        ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+      const std::string e = std::strerror(errno);
+      ::close(fd);
+      return Status::Error("cannot lock " + subject + ": cannot write '" + path_ + "': " + e);
+    }
   }
   fd_ = fd;
+  exclusive_ = exclusive;
   return OkStatus();
 }
 
-void FolderLock::Release(bool remove_file) {
-  if (fd_ < 0) return;
-  if (remove_file) ::unlink(path_.c_str());  // while still holding the lock
+bool FolderLock::Release(bool remove_file) {
+  if (fd_ < 0) return true;
+  bool removed = remove_file;
+  if (remove_file && !exclusive_) {
+    // Others may hold it too (the chunks of a farm render): delete it only if it can be taken
+    // exclusively. A failed conversion may drop the shared lock first; it is released anyway.
+    removed = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
+  if (removed) {
+    ::unlink(path_.c_str());  // while still holding the lock
+  } else if (exclusive_) {
+    // The process id goes with the lock: a later shared holder must not be named by it.
+    if (::ftruncate(fd_, 0) != 0) {
+      // Nothing to do: a stale id only makes a later message name a finished process.
+    }
+  }
   ::close(fd_);
   fd_ = -1;
+  return removed || !remove_file;
 }
 
 }  // namespace guidesim

@@ -37,26 +37,33 @@ class AtomicFile {
 // Writes `bytes` to `path` atomically.
 Status WriteFileAtomically(const std::string& path, const std::string& bytes);
 
-// An exclusive lock on a folder, held until destruction (or the process's end): flock(2) on
-// the file kLockFileName inside it, which stays there (removing it would race with the next
-// holder) and holds the holder's process id, for the message of the one refused.
+// A lock on a folder, held until destruction (or the process's end): flock(2) on a file inside
+// it (kLockFileName unless told), which stays there (removing it would race with the next
+// holder). An exclusive holder writes its process id into it, for the message of the one
+// refused, and clears it on release. Shared holders (the chunks of a farm render, rendering
+// into one folder at once) exclude the exclusive ones and write nothing.
 class FolderLock {
  public:
   static constexpr const char* kLockFileName = ".guidesim.lock";
+  enum class Mode { kExclusive, kShared };
   FolderLock() = default;
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
   // Takes the lock without waiting. An error says the folder is in use by another process
-  // (its id when known), or that the lock file cannot be made.
-  Status Acquire(const std::string& folder);
+  // (its id when known), or that the lock file cannot be made. `what` names the locked thing
+  // in the messages (default: "output folder 'FOLDER'").
+  Status Acquire(const std::string& folder, Mode mode = Mode::kExclusive,
+                 const std::string& file_name = kLockFileName, const std::string& what = "");
   // Releases the lock; with remove_file, also deletes the lock file (for a folder about to
-  // be removed because nothing was written into it).
-  void Release(bool remove_file = false);
+  // be removed because nothing was written into it). A shared holder deletes it only when no
+  // one else holds the lock; false when the file was kept for that reason.
+  bool Release(bool remove_file = false);
 
  private:
   int fd_ = -1;
+  bool exclusive_ = false;
   std::string path_;
 };
 

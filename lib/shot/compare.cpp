@@ -319,8 +319,7 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
     if (!o.video.empty()) {
       if (frame_status = video.Write(image); !frame_status.ok()) break;
     }
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(a.frame));
+    const std::string name = FrameFileName(a.frame);
     if (frames_to_folder) {
       submitted.Submit(name, HashHex(HashPoses(a.poses) ^ (HashPoses(b.poses) * 0x9e3779b97f4a7c15ULL)));
       if (!writer.Submit((dir / name).string(), std::move(image))) break;

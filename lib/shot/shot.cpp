@@ -120,9 +120,16 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   }
 
   const bool frames_to_folder = !o.no_frames;
+  if (o.chunk && !o.video.empty()) {
+    return Fail(ShotExit::kUsage, "a chunk of a farm render makes no video (guidesim merge does)");
+  }
   ShotFolder folder;  // made, checked writable and locked before any work
   if (frames_to_folder) {
-    if (Status s = folder.Open(dir); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+    // A chunk shares the folder with the other chunks and locks its own frames.
+    if (Status s = folder.Open(dir, o.chunk ? FolderLock::Mode::kShared : FolderLock::Mode::kExclusive);
+        !s.ok()) {
+      return Fail(ShotExit::kFailure, s.message());
+    }
   }
   // Nothing was written: remove the folders this run made.
   auto remove_if_made = [&]() { folder.RemoveIfMade(); };
@@ -130,18 +137,31 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
     remove_if_made();
     return Fail(exit, std::move(error));
   };
+  if (o.chunk) {
+    if (Status s = folder.LockChunk(first, last); !s.ok()) return fail_clean(ShotExit::kFailure, s.message());
+  }
 
-  // The folder's manifest: what shot its frames belong to.
+  // The folder's manifest: what shot its frames belong to (a chunk's: its own, in chunks/).
   Manifest manifest =
       NewShotManifest(m, scene_bytes, options.width, options.height, options.samples);
-  const fs::path manifest_path = dir / "manifest.json";
+  const fs::path manifest_file =
+      o.chunk ? fs::path(kChunksFolder) / ChunkManifestName(first, last) : fs::path("manifest.json");
+  const fs::path manifest_path = dir / manifest_file;
   std::map<std::string, std::string> existing;  // frames kept by --resume
   if (frames_to_folder) {
     std::map<std::string, std::string> same_shot;
     if (Status s = CheckShotManifest(dir, manifest, o.force, &same_shot); !s.ok()) {
-      return Fail(ShotExit::kFailure, s.message());
+      return fail_clean(ShotExit::kFailure, s.message());
     }
     if (o.resume && o.video.empty()) existing = std::move(same_shot);
+    if (o.chunk) {
+      // The other chunks' lists too (of this shot, or refused): --resume keeps what any of
+      // them has, whatever the chunks' sizes were.
+      if (Status s = CheckChunkManifests(dir, manifest, o.force, &same_shot); !s.ok()) {
+        return fail_clean(ShotExit::kFailure, s.message());
+      }
+      if (o.resume) existing.insert(same_shot.begin(), same_shot.end());
+    }
   }
   auto write_manifest = [&]() {
     return WriteFileAtomically(manifest_path.string(), manifest.ToJson());
@@ -181,8 +201,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
       if (!options.overlays.empty()) frame_status = overlay.Advance(f);
       return frame_status.ok();
     }
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(f.frame));
+    const std::string name = FrameFileName(f.frame);
     const std::string state_hash = HashHex(HashPoses(f.poses));
     if (!options.overlays.empty()) {
       frame_status = overlay.Frame(f, &marks);

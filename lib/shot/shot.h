@@ -69,6 +69,10 @@ struct RenderShotOptions {
   int encode_threads = 1;        // PNG encoding threads beside rendering; 0: inline
   bool resume = false;           // keep the frames that match the folder's manifest
   bool force = false;            // overwrite a folder made by another shot
+  // One chunk of a farm render (render --chunk): frames first..last into the folder while other
+  // chunks render theirs into it too; listed in chunks/chunk_AAAAA-BBBBB.json, not
+  // manifest.json (shot/shot_folder.h); --resume also keeps what manifest.json lists. No video.
+  bool chunk = false;
   std::string cache;             // render the frames a simulation cache holds
   std::string build_id;          // what a cache must have been made by
   bool progress = false;         // a progress bar on stderr

@@ -1,5 +1,8 @@
 #include "shot/shot_folder.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <vector>
 #include <system_error>
 
 #include "core/hash.h"
@@ -10,7 +13,7 @@ namespace guidesim {
 
 namespace fs = std::filesystem;
 
-Status ShotFolder::Open(const fs::path& dir) {
+Status ShotFolder::Open(const fs::path& dir, FolderLock::Mode mode) {
   dir_ = dir;
   made_.clear();
   std::error_code ec;
@@ -24,12 +27,59 @@ Status ShotFolder::Open(const fs::path& dir) {
   if (Status s = probe.Open(); !s.ok()) {
     return Status::Error("output folder '" + dir.string() + "' is not writable: " + s.message());
   }
-  return lock_.Acquire(dir.string());
+  return lock_.Acquire(dir.string(), mode);
+}
+
+std::string ChunkManifestName(std::int64_t first, std::int64_t last) {
+  char name[64];
+  std::snprintf(name, sizeof name, "chunk_%05lld-%05lld.json", static_cast<long long>(first),
+                static_cast<long long>(last));
+  return name;
+}
+
+bool ParseChunkManifestName(const std::string& name, std::int64_t* first, std::int64_t* last) {
+  long long a = 0, b = 0;
+  int end = 0;
+  if (std::sscanf(name.c_str(), "chunk_%lld-%lld.json%n", &a, &b, &end) != 2 ||
+      end != static_cast<int>(name.size()) || a < 0 || b < a) {
+    return false;
+  }
+  *first = a;
+  *last = b;
+  return ChunkManifestName(a, b) == name;  // the canonical spelling only
+}
+
+std::string FrameFileName(std::int64_t frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(frame));
+  return name;
+}
+
+Status ShotFolder::LockChunk(std::int64_t first, std::int64_t last) {
+  const fs::path chunks = dir_ / kChunksFolder;
+  std::error_code ec;
+  made_chunks_ = !fs::exists(fs::symlink_status(chunks, ec));
+  fs::create_directories(chunks, ec);
+  if (ec) {
+    return Status::Error("cannot create the chunks folder '" + chunks.string() + "': " +
+                         ec.message());
+  }
+  const std::string name = ChunkManifestName(first, last);
+  const std::string lock_name = "." + name.substr(0, name.size() - 5) + ".lock";
+  return chunk_lock_.Acquire(chunks.string(), FolderLock::Mode::kExclusive, lock_name,
+                             "frames " + std::to_string(first) + ":" + std::to_string(last) +
+                                 " of output folder '" + dir_.string() + "'");
 }
 
 void ShotFolder::RemoveIfMade() {
+  chunk_lock_.Release(/*remove_file=*/true);
+  if (made_chunks_) {
+    std::error_code ec;
+    fs::remove(dir_ / kChunksFolder, ec);  // only if empty: no other chunk is in it
+  }
   if (made_.empty()) return;
-  lock_.Release(/*remove_file=*/true);
+  // A shared holder: only while no other chunk holds the folder (else it keeps its lock file).
+  if (!lock_.Release(/*remove_file=*/true)) return;
   for (fs::path p = dir_;; p = p.parent_path()) {
     std::error_code ec;
     fs::remove(p, ec);  // only if empty
@@ -61,9 +111,10 @@ Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int
 }
 
 Status CheckShotManifest(const fs::path& dir, const Manifest& manifest, bool force,
-                         std::map<std::string, std::string>* same_shot_frames) {
+                         std::map<std::string, std::string>* same_shot_frames,
+                         const fs::path& file) {
   same_shot_frames->clear();
-  const fs::path path = dir / "manifest.json";
+  const fs::path path = dir / file;
   std::error_code ec;
   if (!fs::exists(fs::status(path, ec))) return OkStatus();
   std::string text;
@@ -77,12 +128,35 @@ Status CheckShotManifest(const fs::path& dir, const Manifest& manifest, bool for
   const Status parsed = read.ok() ? Manifest::FromJson(text, &old) : read;
   if ((!parsed.ok() || !old.SameShot(manifest)) && !force) {
     return Status::Error("output folder '" + dir.string() +
-                         "' holds frames of another shot (different scene, guidesim version, "
-                         "fps, size or samples" +
+                         "' holds frames of another shot (" +
+                         (file == "manifest.json" ? "" : file.string() + ": ") +
+                         "different scene, guidesim version, fps, size or samples" +
                          (parsed.ok() ? "" : "; " + parsed.message()) +
                          "): use --force to overwrite it, or choose another -o");
   }
   if (parsed.ok() && old.SameShot(manifest)) *same_shot_frames = old.frames;
+  return OkStatus();
+}
+
+Status CheckChunkManifests(const fs::path& dir, const Manifest& manifest, bool force,
+                           std::map<std::string, std::string>* same_shot_frames) {
+  same_shot_frames->clear();
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / kChunksFolder, ec)) {
+    std::int64_t first = 0, last = 0;
+    const std::string name = e.path().filename().string();
+    if (ParseChunkManifestName(name, &first, &last)) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());  // the same message whatever the folder's order
+  for (const std::string& name : names) {
+    std::map<std::string, std::string> frames;
+    if (Status s = CheckShotManifest(dir, manifest, force, &frames, fs::path(kChunksFolder) / name);
+        !s.ok()) {
+      return s;
+    }
+    same_shot_frames->insert(frames.begin(), frames.end());
+  }
   return OkStatus();
 }
 

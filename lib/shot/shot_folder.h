@@ -2,6 +2,7 @@
 // The output folder of a render (RenderShot, RenderCompareShot) or a report: made and locked
 // before any work, removed again if the run wrote nothing into it, and (renders) its manifest
 // checked against the shot about to be written.
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -16,20 +17,40 @@ namespace guidesim {
 
 class ShotFolder {
  public:
-  // Creates `dir` and the parents it lacks, checks that it is writable and locks it (one
-  // render at a time in a folder). Errors: "cannot create output folder 'D': ...", "output
-  // folder 'D' is not writable: ...", or the lock's.
-  Status Open(const std::filesystem::path& dir);
-  // Removes the folders Open made (only those, and only if empty): for a run that wrote
-  // nothing. Releases the lock.
+  // Creates `dir` and the parents it lacks, checks that it is writable and locks it: one
+  // render at a time in a folder (kExclusive), or any number of a farm render's chunks at once
+  // (kShared, render --chunk), each of which also locks its own frames (LockChunk). Errors:
+  // "cannot create output folder 'D': ...", "output folder 'D' is not writable: ...", or the
+  // lock's.
+  Status Open(const std::filesystem::path& dir,
+              FolderLock::Mode mode = FolderLock::Mode::kExclusive);
+  // A chunk's own lock, on frames first..last: makes dir/chunks if needed and locks
+  // dir/chunks/.chunk_AAAAA-BBBBB.lock (two tasks on the same frames: the second is refused).
+  Status LockChunk(std::int64_t first, std::int64_t last);
+  // Removes the folders Open made (only those, and only if empty), and the chunk's lock and
+  // dir/chunks if this run made them: for a run that wrote nothing. Releases the locks. A shared
+  // holder removes nothing while other chunks hold the folder.
   void RemoveIfMade();
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   FolderLock lock_;
+  FolderLock chunk_lock_;
   std::filesystem::path dir_;
   std::filesystem::path made_;  // the topmost folder Open created (empty: dir existed)
+  bool made_chunks_ = false;    // LockChunk created dir/chunks
 };
+
+// A farm render's chunks (render --chunk) list their frames in dir/kChunksFolder/NAME, NAME
+// from ChunkManifestName, instead of dir/manifest.json; guidesim merge (shot/merge.h) checks
+// them and merges them into manifest.json.
+inline constexpr const char* kChunksFolder = "chunks";
+// "chunk_AAAAA-BBBBB.json" for frames first..last.
+std::string ChunkManifestName(std::int64_t first, std::int64_t last);
+// The reverse: true when `name` is a chunk manifest's name (as ChunkManifestName spells it).
+bool ParseChunkManifestName(const std::string& name, std::int64_t* first, std::int64_t* last);
+// "frame_NNNNN.png", the name of a frame's file.
+std::string FrameFileName(std::int64_t frame);
 
 // The manifest of a shot about to be rendered (no frames yet): guidesim's version, the hash of
 // the scene file's bytes, the fps, the frames' size and multisampling, the frame count.
@@ -49,11 +70,16 @@ class ManifestFrames {
   std::map<std::string, std::string> submitted_;  // file name -> state hash, being written
 };
 
-// Checks dir/manifest.json, if there is one, against `manifest` (the shot about to be
-// written): a manifest of another shot, or one that cannot be read, is an error unless
+// Checks dir/FILE (default manifest.json), if there is one, against `manifest` (the shot about
+// to be written): a manifest of another shot, or one that cannot be read, is an error unless
 // `force`. When it is the same shot, *same_shot_frames gets the frames it lists (what
 // --resume may keep); else it is left empty.
 Status CheckShotManifest(const std::filesystem::path& dir, const Manifest& manifest, bool force,
-                         std::map<std::string, std::string>* same_shot_frames);
+                         std::map<std::string, std::string>* same_shot_frames,
+                         const std::filesystem::path& file = "manifest.json");
+// The same for every chunk manifest in dir/chunks (render --chunk): *same_shot_frames gets the
+// frames all those of this shot list.
+Status CheckChunkManifests(const std::filesystem::path& dir, const Manifest& manifest, bool force,
+                           std::map<std::string, std::string>* same_shot_frames);
 
 }  // namespace guidesim

@@ -1,2 +1,3 @@
 guidesim_test(core_test SOURCES diagnostics_test.cpp LIBS guidesim_core)
 guidesim_test(core_regular_file_test SOURCES regular_file_test.cpp LIBS guidesim_core)
+guidesim_test(core_folder_lock_test SOURCES folder_lock_test.cpp LIBS guidesim_core)
