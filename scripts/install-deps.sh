@@ -19,6 +19,9 @@ PACKAGES=(
   # Chromium (tests/report). Node.js runs the Khronos glTF validator (npm package, below).
   # Blender 3.4's glTF importer needs numpy, which Debian's blender package does not pull in.
   libtinygltf-dev blender python3-numpy chromium
+  # The render farm's test (tests/farm): a single-node Slurm and its authentication daemon,
+  # started by the test itself (no systemd), on localhost.
+  slurm-wlm munge
 )
 # Node.js and npm: the machine's own when it has them (a newer Node.js may ship its own npm,
 # which Debian's npm package would conflict with); else Debian's.

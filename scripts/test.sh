@@ -3,7 +3,8 @@
 #   1. Release build (GCC, warnings as errors) in $BUILD_DIR (default build), the whole CTest suite,
 #      with the real clients' checks of what guidesim writes (label "client": the Khronos glTF
 #      validator and Blender 3.4 on every shipped scene's export, -DGUIDESIM_BLENDER_FULL=ON;
-#      Chromium on the report);
+#      Chromium on the report; a real single-node Slurm running the render farm, tests/farm,
+#      which needs root);
 #   2. sanitized build (clang, ASan + UBSan, -DGUIDESIM_SANITIZE=ON) in $ASAN_BUILD_DIR
 #      (default build-asan), the whole suite again but the "client" tests (they check the files,
 #      which stage 1 did, and take minutes), the guidesim binary the tests run included;

@@ -48,6 +48,22 @@ grep -qF "'x/a.yaml' and 'y/x/a.yaml' would both render into renders/x_a" log.tx
   fail "no message for the shared folder"
 [ ! -e renders/x_a ] || fail "rendered despite the clash"
 
+# A batch file: scenes relative to its folder, its options, each scene's own, and the command
+# line's options after -- replacing those of the same name.
+mkdir -p batches
+printf '%s\n' '# two shots' 'options: --width 32 --height 32 --samples 1' \
+  '../shots/a.yaml --height 24   # its own' '../shots/b.yaml' >batches/two.batch
+run -o batched --batch batches/two.batch -- --width 16 || fail "the batch failed"
+grep -qxF "ok      shots/a.yaml -> batched/shots_a" log.txt || fail "no ok line for the batch's a.yaml"
+grep -q '"width": 16,' batched/shots_a/manifest.json && grep -q '"height": 24,' batched/shots_a/manifest.json &&
+  grep -q '"width": 16,' batched/shots_b/manifest.json && grep -q '"height": 32,' batched/shots_b/manifest.json ||
+  fail "the batch's options were not applied"
+printf '%s\n' 'options: --width 32' '--height 32 ../shots/a.yaml' >batches/bad.batch
+run -o batched --batch batches/bad.batch
+[ $? -eq 2 ] || fail "a bad batch line was not refused"
+grep -qF "batches/bad.batch:2: expected a scene or 'options:', got '--height'" log.txt ||
+  fail "no message for the bad batch line"
+
 # No guidesim anywhere: a clear error, no build.
 env -u GUIDESIM PATH=/usr/bin:/bin bash -c "cd '$T/work' && cp -r '$SRC/scripts' '$T/s' && bash '$T/s/render-all.sh' -o r2 shots/a.yaml" >log.txt 2>&1
 [ $? -eq 1 ] || fail "no binary: status is not 1"
