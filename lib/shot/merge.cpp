@@ -101,12 +101,14 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
   // The lists: manifest.json, then the chunks' in their frames' order.
   std::vector<Listing> listings;
   std::vector<std::string> problems;  // unreadable manifests, or of another shot
+  std::vector<fs::path> dropped;      // --force: those, replaced
   auto read_listing = [&](const fs::path& file, Listing listing) {
     std::string text;
     Status s = ReadRegularFile((dir / file).string(), kMaxManifestBytes, &text);
     if (s.ok()) s = Manifest::FromJson(text, &listing.manifest);
     if (!s.ok()) {
       problems.push_back(file.string() + ": cannot be read: " + s.message());
+      dropped.push_back(file);
       return;
     }
     listing.file = file;
@@ -144,7 +146,6 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
     }
   }
   std::vector<Listing> kept;
-  std::vector<fs::path> dropped;  // --force: manifests of another shot, replaced
   for (const Listing& l : listings) {
     const std::string why = OtherShot(l.manifest, want, reference ? &reference->manifest : nullptr);
     if (why.empty()) {
@@ -302,7 +303,7 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
   }
   if (!dropped.empty()) {
     result.note = "dropped " + std::to_string(dropped.size()) + " manifest" +
-                  (dropped.size() == 1 ? "" : "s") + " of another shot (--force)";
+                  (dropped.size() == 1 ? "" : "s") + " of another shot or unreadable (--force)";
   }
   result.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -154,7 +155,22 @@ TEST_F(FarmCli, ChunksOfAnotherShotAreRefused) {
       << r.err;
   r = Merge(out, " --frames 10:19 --force");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("dropped 1 manifest of another shot (--force)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dropped 1 manifest of another shot or unreadable (--force)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "chunks"));
+
+  // A chunk list that is not one (a damaged file): refused, and dropped with --force.
+  fs::create_directories(out / "chunks");
+  { std::ofstream(out / "chunks" / "chunk_00000-00009.json") << "{bad"; }
+  r = Merge(out, " --frames 10:19");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("chunks/chunk_00000-00009.json: cannot be read: not a guidesim manifest"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(out / "manifest.json")) << "the merged one stays";
+  r = Merge(out, " --frames 10:19 --force");
+  ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(out / "chunks"));
 }
 
