@@ -151,7 +151,11 @@ int RunCheck(const CheckArgs& args) {
     }
     if (b.rotation_actuator) {
       std::cout << "  " << b.name << ": rotation, " << b.rotation_actuator->keys.size()
-                << " keys, max_torque " << Num(b.rotation_actuator->max_torque) << " N m\n";
+                << " keys, max_torque " << Num(b.rotation_actuator->max_torque) << " N m"
+                << (b.rotation_actuator->sync == RotationSync::kTranslation
+                        ? ", in step with the translation (sync: translation)"
+                        : "")
+                << "\n";
     }
   }
   std::cout << "joints: " << m.joints.size() << "\n";

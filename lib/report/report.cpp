@@ -267,6 +267,11 @@ struct ReportBuilder::Impl {
         r.r.path_length = PathArcLength(ra);
         r.r.cruise_speed = dt > 0 ? ra.alpha * ra.basic_angle / dt : 0;
         r.r.cruise_time = r.r.cruise_speed > 0 ? r.r.path_length / r.r.cruise_speed : 0;
+        if (ra.sync == RotationSync::kTranslation && acc.translation) {
+          // Its keys are reached with the translation's: the translation's cruise time.
+          r.r.cruise_time = acc.translation->r.cruise_time;
+          r.r.cruise_speed = r.r.cruise_time > 0 ? r.r.path_length / r.r.cruise_time : 0;
+        }
       }
     }
   }

@@ -1337,7 +1337,8 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
   }
   if (const MapView::Entry* e = map.Find("rotation")) {
     MapView t(r_, e->value,
-              {"max_torque", "alpha", "basic_angle", "compensate", "loop", "relative_to", "keys"});
+              {"max_torque", "alpha", "basic_angle", "compensate", "loop", "relative_to", "keys",
+               "sync"});
     if (t.ok()) {
       RotationActuator a;
       a.loc = e->key_loc;
@@ -1368,6 +1369,27 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
           for (const Val& item : *items) {
             Quat q = Quat::Identity();
             if (ReadRotation(item, q)) a.keys.push_back(q);
+          }
+        }
+      }
+      if (auto x = t.Get("sync")) {
+        if (r_.Choice(*x, {"none", "translation"}) == 1) {
+          a.sync = RotationSync::kTranslation;
+          // Rotation key i belongs to translation key i: the same keys' count, the same loop.
+          if (!body.translation) {
+            r_.Error(*x, "is 'translation', which needs a translation actuator on the same body");
+          } else if (const auto keys = t.Find("keys"); keys && a.keys.size() != body.translation->keys.size() &&
+                                                     a.keys.size() >= 2) {
+            r_.Error(keys->value, "must have as many orientations as the translation has keys "
+                                  "with sync: translation (rotation key i belongs to translation "
+                                  "key i): got " +
+                                      std::to_string(a.keys.size()) + " for " +
+                                      std::to_string(body.translation->keys.size()));
+          } else if (a.loop != body.translation->loop) {
+            r_.Error(*x, std::string("is 'translation', which needs the rotation to loop as the "
+                                     "translation does (translation loop: ") +
+                             (body.translation->loop ? "true" : "false") + ", rotation loop: " +
+                             (a.loop ? "true" : "false") + ")");
           }
         }
       }

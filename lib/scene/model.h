@@ -102,6 +102,10 @@ struct TranslationActuator {
   FileLoc loc;
 };
 
+// Where a rotation target takes its progress from (scene key `sync`, docs/guidance.md,
+// "Synchronisation"): its own basic angle (the paper's), or the body's translation target.
+enum class RotationSync { kNone, kTranslation };
+
 struct RotationActuator {
   double max_torque = 0;         // |M| <= max_torque (unit: N m)
   double alpha = 0.2;
@@ -111,6 +115,9 @@ struct RotationActuator {
   std::string relative_to;       // empty, or a body name
   int relative_to_index = -1;    // index into Model::bodies, -1 if none
   std::vector<Quat> keys;        // orientations (worldFromBody, or relative)
+  // sync: translation: key i belongs to translation key i; the target's parameter follows the
+  // translation target's (never more than basic_angle ahead of the body).
+  RotationSync sync = RotationSync::kNone;
   // Not a scene key: set by `render --compare timed`, as TranslationActuator::timed_arrival
   // (TimedRotationParam: uniform in the path's parameter).
   std::optional<double> timed_arrival;

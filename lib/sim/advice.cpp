@@ -63,7 +63,8 @@ std::vector<Diagnostic> Advise(const Model& model) {
       // The same for the orientation path: alpha x basic_angle per timestep at most.
       const RotationActuator& ra = *b.rotation_actuator;
       const double cruise = ra.alpha * ra.basic_angle / dt;
-      if (!ra.loop && cruise > 0 && available > 0) {
+      // sync: translation: its progress is the translation's (warned about above).
+      if (!ra.loop && ra.sync == RotationSync::kNone && cruise > 0 && available > 0) {
         const QuatSpline path(ra.keys, ra.loop);
         const double angle = PathAngle(path, path.MaxParam());
         if (angle / cruise > available) {

@@ -4,6 +4,7 @@
 
 #include "control/actuator.h"
 #include "control/target.h"
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -288,10 +289,22 @@ void World::Target(size_t i) {
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();
     const Quat& q = state_.bodies[i].q;
-    // render --compare timed: the clock's target, which never waits (control/target.h).
-    g.target_ru = ra.timed_arrival
-                      ? TimedRotationParam(path, state_.time, body.spawn_time, *ra.timed_arrival)
-                      : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+    if (ra.sync == RotationSync::kTranslation) {
+      // sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation
+      // key i, so the parameter follows the translation target's (of the previous timestep:
+      // that target is found next, from the guided point, which depends on this one). It
+      // still waits while the body's orientation lags more than the basic angle behind, and
+      // never goes back. The timed drive follows the timed translation target alone.
+      const double own = ra.timed_arrival
+                             ? g.target_u
+                             : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+      g.target_ru = std::max(g.target_ru, std::min(own, g.target_u));
+    } else {
+      // render --compare timed: the clock's target, which never waits (control/target.h).
+      g.target_ru = ra.timed_arrival
+                        ? TimedRotationParam(path, state_.time, body.spawn_time, *ra.timed_arrival)
+                        : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+    }
     g.target_q = (frame * path.Eval(g.target_ru)).normalized();
     g.rot_err = QuatAngleBetween(q, g.target_q);
     g.rotation_settled = touching_[i] && !ra.loop && g.target_ru >= path.MaxParam() &&

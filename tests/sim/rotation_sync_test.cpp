@@ -1,0 +1,184 @@
+// Rotation in step with translation (issue 14, point 1: `sync: translation`, lib/scene/model.h
+// RotationSync): rotation key i belongs to translation key i, so the rotation target's
+// parameter follows the translation target's (one timestep behind), never more than the basic
+// angle ahead of the body, never backward; and the scene reader's refusals, at their lines.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/builders.h"
+#include "sim/world.h"
+#include "scene_text.h"
+
+namespace guidesim {
+namespace {
+
+using test::BoxBody;
+using test::EmptyModel;
+using test::SphereBody;
+
+Quat Yaw(double deg) { return Quat(Eigen::AngleAxisd(DegToRad(deg), Vec3::UnitY())); }
+
+// A ball along x through keys at 0, 4 and 8 m, turning 0, 90, 180 degrees about y. Its own
+// angular cruise (alpha basic_angle / dt = 300 deg/s) is far faster than the translation's
+// (alpha basic_distance / dt = 5 m/s, 1.6 s for 8 m): left alone, the rotation is done long
+// before the ball is half way.
+Model Shot(RotationSync sync, bool wall, double max_torque = 50) {
+  Model m = EmptyModel(3);
+  m.gravity = Vec3::Zero();
+  Body b = SphereBody("ball", 0.2, Vec3(0, 1, 0));
+  b.mass = 1.0;
+  TranslationActuator t;
+  t.max_force = 200;
+  t.alpha = 0.2;
+  t.basic_distance = 0.5;
+  t.keys = {Vec3(0, 1, 0), Vec3(4, 1, 0), Vec3(8, 1, 0)};
+  b.translation = t;
+  RotationActuator r;
+  r.max_torque = max_torque;
+  r.alpha = 0.2;
+  r.basic_angle = DegToRad(30);
+  r.keys = {Yaw(0), Yaw(90), Yaw(180)};
+  r.sync = sync;
+  b.rotation_actuator = r;
+  m.bodies.push_back(b);
+  if (wall) {  // a static wall across the path at x = 3: the ball is held back before key 1
+    Body w = BoxBody("wall", Vec3(0.2, 4, 4), Vec3(3, 1, 0));
+    w.is_static = true;
+    m.bodies.push_back(w);
+  }
+  return m;
+}
+
+// Steps until the translation target's parameter reaches `u` (at most `max_steps`); the
+// rotation target's parameter then.
+double RotationParamWhenTranslationReaches(World& w, double u, int max_steps = 1000) {
+  for (int n = 0; n < max_steps && w.state().guidance[0].target_u < u; ++n) w.Step();
+  EXPECT_GE(w.state().guidance[0].target_u, u) << "the translation target never got there";
+  return w.state().guidance[0].target_ru;
+}
+
+TEST(RotationSync, KeyIBelongsToTranslationKeyI) {
+  // Left alone, the rotation target is at its last key when the translation's passes key 1.
+  const Model alone_model = Shot(RotationSync::kNone, false);  // a World keeps its Model's address
+  World alone(alone_model);
+  EXPECT_EQ(RotationParamWhenTranslationReaches(alone, 1.0), 2.0);
+  // In step: at key 1 too, within the one timestep it trails by (5 m/s x 0.02 s = 0.1 m of
+  // a 4 m interval: 0.025 in parameter).
+  const Model synced_model = Shot(RotationSync::kTranslation, false);
+  World synced(synced_model);
+  const double ru = RotationParamWhenTranslationReaches(synced, 1.0);
+  EXPECT_LE(ru, 1.0);
+  EXPECT_GT(ru, 1.0 - 0.03);
+  // And the body faces key 1's orientation there: within the basic angle.
+  EXPECT_LT(QuatAngleBetween(synced.state().bodies[0].q, Yaw(90)), DegToRad(30));
+}
+
+// At every step the rotation parameter is the translation's of the step before, while the
+// body keeps up; never ahead of it, never backward.
+TEST(RotationSync, TheParameterFollowsTheTranslationTarget) {
+  const Model m = Shot(RotationSync::kTranslation, false);
+  World w(m);
+  double previous_u = w.state().guidance[0].target_u, previous_ru = w.state().guidance[0].target_ru;
+  int followed = 0;
+  for (int n = 0; n < 150; ++n) {
+    w.Step();
+    const GuidanceState& g = w.state().guidance[0];
+    EXPECT_LE(g.target_ru, previous_u + 1e-15) << "step " << n;
+    EXPECT_GE(g.target_ru, previous_ru) << "step " << n;
+    followed += g.target_ru == previous_u;
+    previous_u = g.target_u;
+    previous_ru = g.target_ru;
+  }
+  // 50 N m turns the 1 kg ball's 0.016 kg m^2 at will: it keeps up at every step.
+  EXPECT_EQ(followed, 150);
+  EXPECT_EQ(previous_ru, 2.0);  // at the end with the translation
+}
+
+// A body held back: its rotation waits with its translation (left alone, it runs on).
+TEST(RotationSync, AHeldBackBodyHoldsItsRotationBack) {
+  const Model alone_model = Shot(RotationSync::kNone, true);
+  const Model synced_model = Shot(RotationSync::kTranslation, true);
+  World alone(alone_model);
+  World synced(synced_model);
+  for (int n = 0; n < 150; ++n) {
+    alone.Step();
+    synced.Step();
+  }
+  EXPECT_EQ(alone.state().guidance[0].target_ru, 2.0);
+  const GuidanceState& g = synced.state().guidance[0];
+  EXPECT_LT(g.target_u, 0.9);  // at the wall, x < 3.5
+  EXPECT_LE(g.target_ru, g.target_u);
+  EXPECT_LT(QuatAngleBetween(synced.state().bodies[0].q, Yaw(90)), DegToRad(90) * 0.3);
+}
+
+// A rotation actuator too weak to keep up: the target waits on the body (the paper's basic
+// angle still holds), falling behind the translation's.
+TEST(RotationSync, ARotationThatLagsStillWaitsOnTheBody) {
+  const Model m = Shot(RotationSync::kTranslation, false, /*max_torque=*/0.02);
+  World w(m);
+  double lag = 0;
+  for (int n = 0; n < 100; ++n) {
+    w.Step();
+    const GuidanceState& g = w.state().guidance[0];
+    lag = std::max(lag, g.target_u - g.target_ru);
+    // Never more than the basic angle (and the turn of one timestep) ahead of the body.
+    EXPECT_LT(g.rot_err, DegToRad(30) * 1.05) << "step " << n;
+  }
+  EXPECT_GT(lag, 0.3);
+}
+
+// ---- the scene reader ------------------------------------------------------------------
+
+std::string Scene(const std::string& translation, const std::string& rotation) {
+  return "guidesim: 1\nduration: 2\nbodies:\n  - name: box\n    shape: {box: {size: [1, 1, 1]}}\n"
+         "    position: [0, 1, 0]\n    actuators:\n" +
+         translation +
+         "      rotation:\n        max_torque: 5\n        basic_angle: 10\n" + rotation;
+}
+const std::string kTranslation =
+    "      translation:\n        max_force: 40\n        basic_distance: 0.5\n"
+    "        keys: [[0, 1, 0], [2, 1, 0], [4, 1, 0]]\n";
+
+TEST(RotationSyncScene, ReadsSyncTranslation) {
+  const Model m = test::LoadModel(Scene(kTranslation,
+                                        "        sync: translation\n"
+                                        "        keys: [{axis: [0, 1, 0], angle: 0}, {axis: [0, 1, 0], angle: 90},\n"
+                                        "               {axis: [0, 1, 0], angle: 180}]\n"));
+  ASSERT_EQ(m.bodies.size(), 1u);
+  EXPECT_EQ(m.bodies[0].rotation_actuator->sync, RotationSync::kTranslation);
+  const Model plain = test::LoadModel(Scene(kTranslation,
+                                            "        sync: none\n"
+                                            "        keys: [{axis: [0, 1, 0], angle: 0}, {axis: [0, 1, 0], angle: 90}]\n"));
+  EXPECT_EQ(plain.bodies[0].rotation_actuator->sync, RotationSync::kNone);
+}
+
+TEST(RotationSyncScene, Refusals) {
+  const std::string two_keys =
+      "        keys: [{axis: [0, 1, 0], angle: 0}, {axis: [0, 1, 0], angle: 90}]\n";
+  std::string text = Scene("", "        sync: translation\n" + two_keys);
+  test::ExpectOneError(text, test::LineOf(text, "sync:"), 15,
+                       "body 'box': actuators.rotation.sync is 'translation', which needs a "
+                       "translation actuator on the same body");
+  text = Scene(kTranslation, "        sync: translation\n" + two_keys);
+  test::ExpectOneError(text, test::LineOf(text, "keys: [{"), 15,
+                       "body 'box': actuators.rotation.keys must have as many orientations as "
+                       "the translation has keys with sync: translation (rotation key i belongs "
+                       "to translation key i): got 2 for 3");
+  text = Scene(kTranslation,
+               "        sync: translation\n        loop: true\n"
+               "        keys: [{axis: [0, 1, 0], angle: 0}, {axis: [0, 1, 0], angle: 90},\n"
+               "               {axis: [0, 1, 0], angle: 180}]\n");
+  test::ExpectOneError(text, test::LineOf(text, "sync:"), 15,
+                       "body 'box': actuators.rotation.sync is 'translation', which needs the "
+                       "rotation to loop as the translation does (translation loop: false, "
+                       "rotation loop: true)");
+  text = Scene(kTranslation, "        sync: translatoin\n" + two_keys);
+  const std::string message = test::ExpectOneError(text, test::LineOf(text, "sync:"), 15, "translatoin",
+                                                   /*substring=*/true);
+  EXPECT_NE(message.find("translation"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace guidesim
