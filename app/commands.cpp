@@ -149,7 +149,10 @@ int RunCheck(const CheckArgs& args) {
       std::cout << "  " << b.name << ": translation, " << b.translation->keys.size()
                 << " keys, max_force " << Num(b.translation->max_force) << " N\n";
     }
-    if (b.rotation_actuator) {
+    if (b.rotation_actuator && b.rotation_actuator->face_path) {
+      std::cout << "  " << b.name << ": rotation, facing along its path (face_path), max_torque "
+                << Num(b.rotation_actuator->max_torque) << " N m\n";
+    } else if (b.rotation_actuator) {
       std::cout << "  " << b.name << ": rotation, " << b.rotation_actuator->keys.size()
                 << " keys, max_torque " << Num(b.rotation_actuator->max_torque) << " N m"
                 << (b.rotation_actuator->sync == RotationSync::kTranslation

@@ -111,6 +111,12 @@ Vec3 CardinalSpline::Derivative(double u) const {
   return c[1] + s * (2.0 * c[2] + s * (3.0 * c[3]));
 }
 
+Vec3 CardinalSpline::SecondDerivative(double u) const {
+  double s;
+  const auto& c = coef_[Locate(u, &s)];
+  return 2.0 * c[2] + s * (6.0 * c[3]);
+}
+
 double CardinalSpline::MaxParam() const {
   return loop_ ? static_cast<double>(keys_.size()) : static_cast<double>(keys_.size() - 1);
 }

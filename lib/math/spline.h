@@ -24,6 +24,7 @@ class CardinalSpline {
 
   Vec3 Eval(double u) const;
   Vec3 Derivative(double u) const;  // dP/du
+  Vec3 SecondDerivative(double u) const;  // d2P/du2
   // Largest parameter: keys - 1 for an open path; a loop has none (returns keys, the period).
   double MaxParam() const;
   bool loop() const { return loop_; }

@@ -6,6 +6,8 @@
 // inside it. Errors are emitted in file order. The Model is returned only when there are none.
 #include "scene/loader.h"
 
+#include "math/path_frame.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -170,6 +172,7 @@ class SceneReader {
   bool ReadRotation(const Val& v, Quat& out);
   void ReadVisual(const Val& v, const FileLoc& key_loc, Body& body);
   void ReadActuators(const Val& v, Body& body, size_t body_index);
+  void ReadFacePath(const Val& v, const FileLoc& key_loc, const Body& body, RotationActuator& a);
   // The body's `deformable` key `e` (of the body's map `body_map`) into body.deformable;
   // `shape_ok`: body.shape was read without error (its size is then checked against).
   void ReadDeformable(const MapView& body_map, const MapView::Entry& e, bool shape_ok, Body& body);
@@ -1338,7 +1341,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
   if (const MapView::Entry* e = map.Find("rotation")) {
     MapView t(r_, e->value,
               {"max_torque", "alpha", "basic_angle", "compensate", "loop", "relative_to", "keys",
-               "sync"});
+               "sync", "face_path"});
     if (t.ok()) {
       RotationActuator a;
       a.loc = e->key_loc;
@@ -1355,12 +1358,20 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
       }
       if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
       if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
-      if (auto x = t.Get("relative_to")) {
+      if (auto x = t.Get("relative_to"); x && t.Find("face_path")) {
+        r_.Error(*x, "cannot go with face_path (its orientations are the path's, in the world)");
+      } else if (x) {
         if (r_.String(*x, a.relative_to)) {
           pending_relative_.push_back(PendingRelative{body_index, *x, a.relative_to});
         }
       }
-      if (auto x = t.Require("keys")) {
+      const MapView::Entry* face_entry = t.Find("face_path");
+      if (face_entry && t.Find("keys")) {
+        r_.Error(t.Find("keys")->value, "cannot go with face_path, which derives the orientations "
+                                        "from the translation path: give one or the other");
+      } else if (face_entry) {
+        ReadFacePath(face_entry->value, face_entry->key_loc, body, a);
+      } else if (auto x = t.Require("keys")) {
         if (auto items = r_.List(*x)) {
           if (items->size() < 2) {
             r_.Error(*x, "must have at least 2 orientations (got " +
@@ -1372,7 +1383,11 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
           }
         }
       }
-      if (auto x = t.Get("sync")) {
+      if (auto x = t.Get("sync"); x && a.face_path) {
+        if (r_.Choice(*x, {"none", "translation"}) == 0) {
+          r_.Error(*x, "is 'none', but face_path takes its progress from the translation target");
+        }
+      } else if (x) {
         if (r_.Choice(*x, {"none", "translation"}) == 1) {
           a.sync = RotationSync::kTranslation;
           // Rotation key i belongs to translation key i: the same keys' count, the same loop.
@@ -1395,6 +1410,47 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
       }
       body.rotation_actuator = a;
     }
+  }
+}
+
+// face_path: {forward, up, bank} instead of rotation keys (docs/guidance.md,
+// "Synchronisation"). The orientations at the translation keys become the actuator's keys
+// (the orientation path's length, the report); the target itself is derived at every step.
+void SceneReader::ReadFacePath(const Val& v, const FileLoc& key_loc, const Body& body,
+                               RotationActuator& a) {
+  MapView map(r_, v, {"forward", "up", "bank"});
+  if (!map.ok()) return;
+  FacePath face;
+  face.loc = key_loc;
+  bool ok = true;
+  if (auto x = map.Get("forward")) ok = r_.Direction(*x, face.forward) && ok;
+  if (auto x = map.Get("up")) ok = r_.Direction(*x, face.up) && ok;
+  if (auto x = map.Get("bank")) ok = r_.Number(*x, face.bank, Range::Interval(0, 1, false, false)) && ok;
+  if (!ok) return;
+  if (face.forward.cross(face.up).norm() < 1e-6) {
+    r_.Error(map.Get("up") ? *map.Get("up") : v,
+             "must not be parallel to face_path.forward (the body's up and forward directions)");
+    return;
+  }
+  if (!body.translation) {
+    r_.Error(v, "needs a translation actuator on the same body (the path it faces along)");
+    return;
+  }
+  const TranslationActuator& ta = *body.translation;
+  if (ta.keys.size() < 2) return;  // reported with the translation
+  a.face_path = face;
+  a.sync = RotationSync::kTranslation;
+  a.loop = ta.loop;
+  const CardinalSpline path(ta.keys, ta.tension, ta.loop);
+  const double g = m_.gravity.norm();
+  const Vec3 world_up = g > 0 ? Vec3(-m_.gravity / g) : Vec3::UnitY();
+  const double speed = m_.timestep > 0 ? ta.alpha * ta.basic_distance / m_.timestep : 0;
+  Quat q = Quat::Identity();
+  a.keys.clear();
+  for (size_t i = 0; i < ta.keys.size(); ++i) {
+    q = PathFrameOrientation(path, static_cast<double>(i), face.forward, face.up, world_up,
+                             face.bank, speed, g > 0 ? g : kStandardGravity, q);
+    a.keys.push_back(q);
   }
 }
 

@@ -106,6 +106,17 @@ struct TranslationActuator {
 // "Synchronisation"): its own basic angle (the paper's), or the body's translation target.
 enum class RotationSync { kNone, kTranslation };
 
+// An orientation derived from the translation path (scene key `face_path`, docs/guidance.md,
+// "Synchronisation"): the body's `forward` along the path's tangent at the translation target,
+// its `up` towards the world's up (against gravity), rolled into turns by `bank` times the
+// bank angle of a coordinated turn at the cruise speed.
+struct FacePath {
+  Vec3 forward{0, 0, 1};         // body frame, unit
+  Vec3 up{0, 1, 0};              // body frame, unit, not parallel to forward
+  double bank = 0;               // [0, 1]: 0 level, 1 a coordinated turn
+  FileLoc loc;
+};
+
 struct RotationActuator {
   double max_torque = 0;         // |M| <= max_torque (unit: N m)
   double alpha = 0.2;
@@ -118,6 +129,9 @@ struct RotationActuator {
   // sync: translation: key i belongs to translation key i; the target's parameter follows the
   // translation target's (never more than basic_angle ahead of the body).
   RotationSync sync = RotationSync::kNone;
+  // face_path: no keys in the file; `keys` then holds the derived orientation at each
+  // translation key (for the path's length and the report), and sync is kTranslation.
+  std::optional<FacePath> face_path;
   // Not a scene key: set by `render --compare timed`, as TranslationActuator::timed_arrival
   // (TimedRotationParam: uniform in the path's parameter).
   std::optional<double> timed_arrival;

@@ -4,6 +4,7 @@
 
 #include "control/actuator.h"
 #include "control/target.h"
+#include "math/path_frame.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -289,7 +290,11 @@ void World::Target(size_t i) {
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();
     const Quat& q = state_.bodies[i].q;
-    if (ra.sync == RotationSync::kTranslation) {
+    if (ra.face_path) {
+      // face_path: the orientation heading along the translation path at the translation
+      // target (of the previous timestep, as sync: translation), math/path_frame.h.
+      g.target_ru = std::max(g.target_ru, g.target_u);
+    } else if (ra.sync == RotationSync::kTranslation) {
       // sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation
       // key i, so the parameter follows the translation target's (of the previous timestep:
       // that target is found next, from the guided point, which depends on this one). It
@@ -305,7 +310,20 @@ void World::Target(size_t i) {
                         ? TimedRotationParam(path, state_.time, body.spawn_time, *ra.timed_arrival)
                         : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
     }
-    g.target_q = (frame * path.Eval(g.target_ru)).normalized();
+    if (ra.face_path) {
+      const TranslationActuator& ta = *body.translation;
+      const double gn = compiled_.model.gravity.norm();
+      const Vec3 world_up = gn > 0 ? Vec3(-compiled_.model.gravity / gn) : Vec3::UnitY();
+      const double dt = compiled_.model.timestep;
+      // The previous target lends its heading where the path stops (its first step: the body).
+      const Quat previous = state_.step == 0 && g.target_ru == 0 ? q : g.target_q;
+      g.target_q = PathFrameOrientation(*compiled_.paths[i], g.target_ru, ra.face_path->forward,
+                                        ra.face_path->up, world_up, ra.face_path->bank,
+                                        ta.alpha * ta.basic_distance / dt,
+                                        gn > 0 ? gn : kStandardGravity, previous);
+    } else {
+      g.target_q = (frame * path.Eval(g.target_ru)).normalized();
+    }
     g.rot_err = QuatAngleBetween(q, g.target_q);
     g.rotation_settled = touching_[i] && !ra.loop && g.target_ru >= path.MaxParam() &&
                          g.rot_err < kSettledFraction * ra.basic_angle;

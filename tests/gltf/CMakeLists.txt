@@ -10,7 +10,7 @@ add_dependencies(gltf_test guidesim)
 # (validate.mjs: 0 errors and 0 warnings), the whole shot.
 file(GLOB GUIDESIM_GLTF_SCENES RELATIVE ${PROJECT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/scenes/*.yaml ${PROJECT_SOURCE_DIR}/scenes/bird/*.yaml
-  ${PROJECT_SOURCE_DIR}/scenes/examples/*.yaml)
+  ${PROJECT_SOURCE_DIR}/scenes/examples/*.yaml ${PROJECT_SOURCE_DIR}/scenes/sync/*.yaml)
 list(SORT GUIDESIM_GLTF_SCENES)
 foreach(scene IN LISTS GUIDESIM_GLTF_SCENES)
   string(REGEX REPLACE "^scenes/|\\.yaml$" "" name "${scene}")

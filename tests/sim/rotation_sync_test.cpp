@@ -9,6 +9,7 @@
 
 #include "sim/builders.h"
 #include "sim/world.h"
+#include "scene/loader.h"
 #include "scene_text.h"
 
 namespace guidesim {
@@ -129,6 +130,31 @@ TEST(RotationSync, ARotationThatLagsStillWaitsOnTheBody) {
   EXPECT_GT(lag, 0.3);
 }
 
+// face_path on the shipped loop (scenes/sync/looping_box.yaml): once under way (after 1 s),
+// the box's nose stays within the rotation's basic angle (15 degrees) of the path's tangent
+// at the point of the path nearest to it, lap after lap; its own keys were not needed.
+TEST(FacePath, TheLoopingBoxHeadsAlongItsPath) {
+  const LoadResult r = LoadScene(std::string(GUIDESIM_SOURCE_DIR) + "/scenes/sync/looping_box.yaml");
+  ASSERT_TRUE(r.model) << r.diagnostics.Format();
+  const Model& m = *r.model;
+  const size_t box = 1;
+  ASSERT_EQ(m.bodies[box].name, "box");
+  ASSERT_TRUE(m.bodies[box].rotation_actuator->face_path);
+  World w(m);
+  const CardinalSpline& path = *w.path(box);
+  double worst = 0;
+  for (int n = 0; n < static_cast<int>(m.StepCount()); ++n) {
+    w.Step();
+    if (w.state().time < 1.0) continue;
+    const Vec3 x = w.OriginPosition(box);
+    const Vec3 tangent = path.Derivative(path.Nearest(x, nullptr)).normalized();
+    const Vec3 nose = w.state().bodies[box].q * Vec3::UnitZ();
+    worst = std::max(worst, std::acos(std::clamp(nose.dot(tangent), -1.0, 1.0)));
+  }
+  EXPECT_LT(worst, DegToRad(15));
+  EXPECT_GT(w.state().guidance[box].target_u, 8.0) << "two laps of the 4-key loop";
+}
+
 // ---- the scene reader ------------------------------------------------------------------
 
 std::string Scene(const std::string& translation, const std::string& rotation) {
@@ -178,6 +204,42 @@ TEST(RotationSyncScene, Refusals) {
   const std::string message = test::ExpectOneError(text, test::LineOf(text, "sync:"), 15, "translatoin",
                                                    /*substring=*/true);
   EXPECT_NE(message.find("translation"), std::string::npos) << message;
+}
+
+TEST(FacePathScene, ReadsItAndDerivesTheKeys) {
+  const Model m = test::LoadModel(Scene(kTranslation, "        face_path: {forward: [1, 0, 0], bank: 0.5}\n"));
+  const RotationActuator& ra = *m.bodies[0].rotation_actuator;
+  ASSERT_TRUE(ra.face_path);
+  EXPECT_EQ(ra.face_path->forward, Vec3::UnitX());
+  EXPECT_EQ(ra.face_path->up, Vec3::UnitY());  // the default
+  EXPECT_EQ(ra.face_path->bank, 0.5);
+  EXPECT_EQ(ra.sync, RotationSync::kTranslation);
+  ASSERT_EQ(ra.keys.size(), 3u);  // one per translation key: the path along +x, nose +x
+  for (const Quat& q : ra.keys) EXPECT_LT(QuatAngleBetween(q, Quat::Identity()), 1e-9);
+}
+
+TEST(FacePathScene, Refusals) {
+  const std::string face = "        face_path: {forward: [0, 0, 1]}\n";
+  std::string text = Scene(kTranslation, face + "        keys: [{axis: [0, 1, 0], angle: 0}, {axis: [0, 1, 0], angle: 9}]\n");
+  test::ExpectOneError(text, test::LineOf(text, "keys: [{"), 15,
+                       "body 'box': actuators.rotation.keys cannot go with face_path, which "
+                       "derives the orientations from the translation path: give one or the other");
+  text = Scene("", face);
+  test::ExpectOneError(text, test::LineOf(text, "face_path"), 20,
+                       "body 'box': actuators.rotation.face_path needs a translation actuator on "
+                       "the same body (the path it faces along)");
+  text = Scene(kTranslation, "        face_path: {forward: [0, 0, 1], up: [0, 0, -2]}\n");
+  test::ExpectOneError(text, test::LineOf(text, "face_path"), 0,
+                       "must not be parallel to face_path.forward", /*substring=*/true);
+  text = Scene(kTranslation, "        face_path: {bank: 2}\n");
+  test::ExpectOneError(text, test::LineOf(text, "face_path"), 0, "bank", /*substring=*/true);
+  text = Scene(kTranslation, face + "        sync: none\n");
+  test::ExpectOneError(text, test::LineOf(text, "sync:"), 15,
+                       "body 'box': actuators.rotation.sync is 'none', but face_path takes its "
+                       "progress from the translation target");
+  text = Scene(kTranslation, face + "        relative_to: box\n");
+  test::ExpectOneError(text, test::LineOf(text, "relative_to"), 0,
+                       "cannot go with face_path", /*substring=*/true);
 }
 
 }  // namespace
