@@ -172,7 +172,9 @@ class SceneReader {
   bool ReadRotation(const Val& v, Quat& out);
   void ReadVisual(const Val& v, const FileLoc& key_loc, Body& body);
   void ReadActuators(const Val& v, Body& body, size_t body_index);
-  void ReadFacePath(const Val& v, const FileLoc& key_loc, const Body& body, RotationActuator& a);
+  // `loop`: the rotation's own `loop` key, if given (it must be the translation's).
+  void ReadFacePath(const Val& v, const FileLoc& key_loc, const Body& body,
+                    const std::optional<Val>& loop, RotationActuator& a);
   // The body's `deformable` key `e` (of the body's map `body_map`) into body.deformable;
   // `shape_ok`: body.shape was read without error (its size is then checked against).
   void ReadDeformable(const MapView& body_map, const MapView::Entry& e, bool shape_ok, Body& body);
@@ -1370,7 +1372,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
         r_.Error(t.Find("keys")->value, "cannot go with face_path, which derives the orientations "
                                         "from the translation path: give one or the other");
       } else if (face_entry) {
-        ReadFacePath(face_entry->value, face_entry->key_loc, body, a);
+        ReadFacePath(face_entry->value, face_entry->key_loc, body, t.Get("loop"), a);
       } else if (auto x = t.Require("keys")) {
         if (auto items = r_.List(*x)) {
           if (items->size() < 2) {
@@ -1417,7 +1419,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
 // "Synchronisation"). The orientations at the translation keys become the actuator's keys
 // (the orientation path's length, the report); the target itself is derived at every step.
 void SceneReader::ReadFacePath(const Val& v, const FileLoc& key_loc, const Body& body,
-                               RotationActuator& a) {
+                               const std::optional<Val>& loop, RotationActuator& a) {
   MapView map(r_, v, {"forward", "up", "bank"});
   if (!map.ok()) return;
   FacePath face;
@@ -1438,6 +1440,12 @@ void SceneReader::ReadFacePath(const Val& v, const FileLoc& key_loc, const Body&
   }
   const TranslationActuator& ta = *body.translation;
   if (ta.keys.size() < 2) return;  // reported with the translation
+  if (loop && a.loop != ta.loop) {
+    r_.Error(*loop, std::string("must be the translation's with face_path (it follows that "
+                                "path): the translation's loop is ") +
+                        (ta.loop ? "true" : "false") + "; leave it out");
+    return;
+  }
   a.face_path = face;
   a.sync = RotationSync::kTranslation;
   a.loop = ta.loop;

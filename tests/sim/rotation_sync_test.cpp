@@ -237,6 +237,11 @@ TEST(FacePathScene, Refusals) {
   test::ExpectOneError(text, test::LineOf(text, "sync:"), 15,
                        "body 'box': actuators.rotation.sync is 'none', but face_path takes its "
                        "progress from the translation target");
+  text = Scene(kTranslation, face + "        loop: true\n");
+  test::ExpectOneError(text, test::LineOf(text, "loop: true"), 15,
+                       "body 'box': actuators.rotation.loop must be the translation's with "
+                       "face_path (it follows that path): the translation's loop is false; "
+                       "leave it out");
   text = Scene(kTranslation, face + "        relative_to: box\n");
   test::ExpectOneError(text, test::LineOf(text, "relative_to"), 0,
                        "cannot go with face_path", /*substring=*/true);
