@@ -15,10 +15,23 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/diff.h"
 #include "guidesim/version.h"
+
+namespace {
+
+// --assets DIR (repeatable), the same for every subcommand that reads a scene.
+void AddAssetsOption(CLI::App* cmd, std::vector<std::string>& folders) {
+  cmd->add_option("--assets", folders,
+                  "Folder searched for mesh files after the scene's folder (repeatable; "
+                  "then the folders of GUIDESIM_ASSETS)")
+      ->allow_extra_args(false);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace guidesim;
@@ -33,19 +46,13 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand(
       "check", "Validate a scene and print its bodies, actuators, joints, frames and duration");
   check_cmd->add_option("scene", check.scene, "Scene file (YAML, format v1)")->required();
-  check_cmd->add_option("--assets", check.assets,
-                        "Folder searched for mesh files after the scene's folder (repeatable; "
-                        "then the folders of GUIDESIM_ASSETS)")
-      ->allow_extra_args(false);
+  AddAssetsOption(check_cmd, check.assets);
 
   SimulateArgs sim;
   CLI::App* sim_cmd =
       app.add_subcommand("simulate", "Run the simulation without rendering; write telemetry");
   sim_cmd->add_option("scene", sim.scene, "Scene file (YAML, format v1)")->required();
-  sim_cmd->add_option("--assets", sim.assets,
-                      "Folder searched for mesh files after the scene's folder (repeatable; "
-                      "then the folders of GUIDESIM_ASSETS)")
-      ->allow_extra_args(false);
+  AddAssetsOption(sim_cmd, sim.assets);
   sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
   sim_cmd->add_option("--contacts-csv", sim.contacts_csv,
                       "Write the contacts CSV (one row per body pair in contact per timestep)");
@@ -69,10 +76,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "Simulate the scene (or read a simulation cache) and write its "
                                    "frames as PNG files");
   render_cmd->add_option("scene", render.scene, "Scene file (YAML, format v1)")->required();
-  render_cmd->add_option("--assets", render.assets,
-                         "Folder searched for mesh files after the scene's folder (repeatable; "
-                         "then the folders of GUIDESIM_ASSETS)")
-      ->allow_extra_args(false);
+  AddAssetsOption(render_cmd, render.assets);
   render_cmd->add_option("-o,--output", render.output,
                          "Output folder (default: out/NAME, NAME the scene's name)");
   render_cmd->add_option("--frames", render.frames,
@@ -124,10 +128,7 @@ int main(int argc, char** argv) {
   export_cmd->add_option("-o,--output", export_args.output,
                          "Output file: shot.glb (binary) or shot.gltf (JSON, buffer embedded)")
       ->required();
-  export_cmd->add_option("--assets", export_args.assets,
-                         "Folder searched for mesh files after the scene's folder (repeatable; "
-                         "then the folders of GUIDESIM_ASSETS)")
-      ->allow_extra_args(false);
+  AddAssetsOption(export_cmd, export_args.assets);
   export_cmd->add_option("--cache", export_args.cache,
                          "Read the frames from a simulation cache (simulate --cache) instead of "
                          "simulating; frames it lacks are simulated from its last checkpoint");
@@ -144,10 +145,7 @@ int main(int argc, char** argv) {
   report_cmd->add_option("scene", report_args.scene, "Scene file (YAML, format v1)")->required();
   report_cmd->add_option("-o,--output", report_args.output,
                          "Output folder (default: out/NAME/report, NAME the scene's name)");
-  report_cmd->add_option("--assets", report_args.assets,
-                         "Folder searched for mesh files after the scene's folder (repeatable; "
-                         "then the folders of GUIDESIM_ASSETS)")
-      ->allow_extra_args(false);
+  AddAssetsOption(report_cmd, report_args.assets);
   report_cmd->add_option("--cache", report_args.cache,
                          "Read the frames from a simulation cache (simulate --cache) instead of "
                          "simulating; frames it lacks are simulated from its last checkpoint");
@@ -161,10 +159,7 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("scene", merge.scene, "Scene file (YAML, format v1)")->required();
   merge_cmd->add_option("-o,--output", merge.output,
                         "The shot's folder (default: out/NAME, NAME the scene's name)");
-  merge_cmd->add_option("--assets", merge.assets,
-                        "Folder searched for mesh files after the scene's folder (repeatable; "
-                        "then the folders of GUIDESIM_ASSETS)")
-      ->allow_extra_args(false);
+  AddAssetsOption(merge_cmd, merge.assets);
   merge_cmd->add_option("--frames", merge.frames,
                         "The frames that must be there: A:B (inclusive), A, A: or :B (default: "
                         "every frame)");
