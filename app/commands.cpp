@@ -145,9 +145,11 @@ int RunCheck(const CheckArgs& args) {
   }
   std::cout << "actuators: " << actuators << "\n";
   for (const Body& b : m.bodies) {
+    const auto off = [](bool enabled) { return enabled ? "" : ", disabled until a script enables it"; };
     if (b.translation) {
       std::cout << "  " << b.name << ": translation, " << b.translation->keys.size()
-                << " keys, max_force " << Num(b.translation->max_force) << " N\n";
+                << " keys, max_force " << Num(b.translation->max_force) << " N"
+                << off(b.translation->enabled) << "\n";
     }
     if (b.rotation_actuator && b.rotation_actuator->face_path) {
       std::cout << "  " << b.name << ": rotation, facing along its path (face_path), max_torque "
@@ -158,14 +160,42 @@ int RunCheck(const CheckArgs& args) {
                 << (b.rotation_actuator->sync == RotationSync::kTranslation
                         ? ", in step with the translation (sync: translation)"
                         : "")
-                << "\n";
+                << off(b.rotation_actuator->enabled) << "\n";
+    }
+  }
+  if (!m.sync_groups.empty()) {
+    std::cout << "sync groups: " << m.sync_groups.size() << "\n";
+    for (const SyncGroup& g : m.sync_groups) {
+      std::cout << "  " << g.name << ": tolerance " << Num(g.tolerance) << " key units;";
+      for (size_t k = 0; k < g.members.size(); ++k) {
+        const SyncMember& mem = g.members[k];
+        std::cout << (k ? ", " : " ") << m.bodies[static_cast<size_t>(mem.actuator.body)].name
+                  << (mem.actuator.kind == ActuatorKind::kRotation ? " rotation" : "");
+        if (mem.rate != 1) std::cout << " x" << Num(mem.rate);
+        if (mem.offset != 0) std::cout << " offset " << Num(mem.offset);
+      }
+      std::cout << "\n";
+    }
+  }
+  if (!m.scripts.empty()) {
+    std::cout << "scripts: " << m.scripts.size() << "\n";
+    for (const Script& sc : m.scripts) {
+      size_t transitions = 0, actions = 0;
+      for (const ScriptStateDef& st : sc.states) {
+        transitions += st.transitions.size();
+        actions += st.enter.size();
+      }
+      std::cout << "  " << sc.name << ": " << sc.states.size() << " states, starting in '"
+                << sc.states[static_cast<size_t>(sc.initial)].name << "', " << transitions
+                << " transitions, " << actions << " actions\n";
     }
   }
   std::cout << "joints: " << m.joints.size() << "\n";
   for (const Joint& j : m.joints) {
     const char* type = j.type == JointType::kHinge ? "hinge" : j.type == JointType::kBall ? "ball" : "fixed";
     std::cout << "  " << type << ": " << m.bodies[static_cast<size_t>(j.bodies[0])].name << " - "
-              << m.bodies[static_cast<size_t>(j.bodies[1])].name << "\n";
+              << m.bodies[static_cast<size_t>(j.bodies[1])].name
+              << (j.name.empty() ? "" : " ('" + j.name + "')") << "\n";
   }
   // Parameters that predict trouble: advice on stderr, still exit 0.
   std::fflush(stdout);
@@ -220,9 +250,21 @@ int RunSimulate(const SimulateArgs& args) {
                  "would hold only the resumed steps): write it with a run of its own\n";
     return kExitUsage;
   }
+  if (args.resume && !args.events_csv.empty()) {
+    std::cerr << "guidesim simulate: error: --events-csv cannot go with --resume (the CSV "
+                 "would hold only the resumed steps' transitions): write it with a run of its own\n";
+    return kExitUsage;
+  }
   if (!args.csv.empty() && args.csv == args.contacts_csv) {
     std::cerr << "guidesim simulate: error: --csv and --contacts-csv name the same file '"
               << args.csv << "'\n";
+    return kExitUsage;
+  }
+  if (!args.events_csv.empty() &&
+      (args.events_csv == args.csv || args.events_csv == args.contacts_csv)) {
+    std::cerr << "guidesim simulate: error: --events-csv and "
+              << (args.events_csv == args.csv ? "--csv" : "--contacts-csv")
+              << " name the same file '" << args.events_csv << "'\n";
     return kExitUsage;
   }
   if (args.checkpoint_every_given && args.cache.empty()) {
@@ -257,6 +299,12 @@ int RunSimulate(const SimulateArgs& args) {
   o.scene_path = args.scene;
   o.csv = args.csv;
   o.contacts_csv = args.contacts_csv;
+  o.events_csv = args.events_csv;
+  if (args.verbose) {
+    o.on_transition = [](const std::string& line) {
+      std::fprintf(stderr, "guidesim simulate: %s\n", line.c_str());
+    };
+  }
   o.cache = args.cache;
   o.checkpoint_every = args.checkpoint_every;
   o.resume = args.resume;

@@ -25,6 +25,8 @@ struct SimulateArgs {
   std::vector<std::string> assets;  // --assets folders, searched for mesh files
   std::string csv;
   std::string contacts_csv;
+  std::string events_csv;        // the scripts' transitions (docs/guidance.md, "Scripts")
+  bool verbose = false;          // -v: every script transition on stderr
   std::string cache;             // write the simulation cache (cache/cache.h)
   int checkpoint_every = 25;     // frames between the cache's State checkpoints; 0: none
   bool checkpoint_every_given = false;  // --checkpoint-every was on the command line

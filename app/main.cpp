@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--csv", sim.csv, "Write the telemetry CSV (one row per body per timestep)");
   sim_cmd->add_option("--contacts-csv", sim.contacts_csv,
                       "Write the contacts CSV (one row per body pair in contact per timestep)");
+  sim_cmd->add_option("--events-csv", sim.events_csv,
+                      "Write the scripts' transitions: time,script,from,to,event (one row each)");
   sim_cmd->add_option("--cache", sim.cache,
                       "Write a simulation cache: every frame's snapshot and a State checkpoint "
                       "every --checkpoint-every frames (docs/cache-format.md)");
@@ -70,6 +72,8 @@ int main(int argc, char** argv) {
   sim_cmd->add_flag("--stats", sim.stats,
                     "Also print 'stats: steps=N wall_s=X ms_per_step=Y contacts_max=Z', last");
   sim_cmd->add_flag("-q,--quiet", sim.quiet, "No progress bar (it is drawn only on a terminal)");
+  sim_cmd->add_flag("-v,--verbose", sim.verbose,
+                    "Print every script transition on stderr as it fires");
 
   RenderArgs render;
   CLI::App* render_cmd =

@@ -144,8 +144,15 @@ struct CollisionWorld::Impl {
   bool Ignored(int a, int b) const {
     if (a > b) std::swap(a, b);
     const std::vector<int>& v = ignore[a];
-    return !v.empty() && std::binary_search(v.begin(), v.end(), b);
+    if (v.empty() || !std::binary_search(v.begin(), v.end(), b)) return false;
+    for (const std::array<int, 2>& r : *restored) {
+      if (r[0] == a && r[1] == b) return false;
+    }
+    return true;
   }
+  // The query's restored pairs, during Find.
+  const std::vector<std::array<int, 2>>* restored = &kNoPairs;
+  static inline const std::vector<std::array<int, 2>> kNoPairs;
 
   // The radius of curvature of geom g's surface at any contact: its whole surface is that
   // far from a material centre (a point for spheres, the axis segment for capsules); 0 for
@@ -198,6 +205,7 @@ struct CollisionWorld::Impl {
               std::vector<Contact>* out) {
     const size_t nb = model.bodies.size();
     if (poses.size() != nb) return Status::Error("FindContacts: one pose per body");
+    restored = &query.restored;
     if (!query.margins.empty() && query.margins.size() != nb) {
       return Status::Error("FindContacts: margins must be empty or one per body");
     }

@@ -9,6 +9,7 @@
 // penetration where it has no routine (a capsule or a cylinder against a box, a hull or
 // another cylinder; a cylinder against a triangle), where SAT would be too slow (big hulls),
 // and where clipping leaves no point. FCL types never leave lib/collision.
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -54,6 +55,9 @@ struct ContactQuery {
   // (every plane counts, active or not), plus 4096; 0: no limit. Real piles have about 10 per shape; bodies placed inside each
   // other have up to one per other shape, and the work grows with the square of their count.
   size_t pairs_per_shape = 0;
+  // Pairs (a < b) that collide although IgnorePair named them: bodies whose joint a script
+  // broke (sim/world.h). Usually empty.
+  std::vector<std::array<int, 2>> restored;
 };
 
 // A piece of a rigid body's surface placed in the world, for contact models that integrate

@@ -9,17 +9,30 @@
 namespace guidesim {
 
 OverlayBuilder::OverlayBuilder(const Model& model) : model_(model) {
-  for (size_t i = 0; i < model.bodies.size(); ++i) {
-    const Body& body = model.bodies[i];
-    if (!body.translation) continue;
-    guided_.push_back(static_cast<int>(i));
-    const CardinalSpline path(body.translation->keys, body.translation->tension,
-                              body.translation->loop);
+  auto add_path = [&](const std::vector<Vec3>& keys, double tension, bool loop) {
+    const CardinalSpline path(keys, tension, loop);
     std::vector<Vec3> line;
     const double end = path.MaxParam();
     const int samples = static_cast<int>(std::ceil(end * kPathSamplesPerKey));
     for (int k = 0; k <= samples; ++k) line.push_back(path.Eval(end * k / samples));
     paths_.push_back(std::move(line));
+  };
+  for (size_t i = 0; i < model.bodies.size(); ++i) {
+    const Body& body = model.bodies[i];
+    if (!body.translation) continue;
+    guided_.push_back(static_cast<int>(i));
+    add_path(body.translation->keys, body.translation->tension, body.translation->loop);
+  }
+  // And every path a script may switch a body to (set_path): a frame does not say which one
+  // a body is on, so all are drawn from the start.
+  for (const Script& script : model.scripts) {
+    for (const ScriptStateDef& st : script.states) {
+      for (const ScriptAction& a : st.enter) {
+        if (a.kind == ScriptAction::Kind::kSetPath && a.actuator.kind == ActuatorKind::kTranslation) {
+          add_path(a.keys, a.tension, a.loop);
+        }
+      }
+    }
   }
   history_.resize(guided_.size());
   trails_.resize(guided_.size());

@@ -49,7 +49,7 @@ class OverlayBuilder {
  private:
   const Model& model_;
   std::vector<int> guided_;                 // bodies with a translation actuator, in order
-  std::vector<std::vector<Vec3>> paths_;    // per guided body
+  std::vector<std::vector<Vec3>> paths_;    // per guided body, then the scripts' set_path paths
   std::vector<std::vector<Vec3>> history_;  // per guided body: the trail points so far
   std::vector<std::vector<Vec3>> trails_;   // per guided body: the last trail shown
   std::int64_t next_frame_ = 0;

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -47,6 +48,20 @@ bool IsValidName(const std::string& s) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
            c == '-';
   });
+}
+
+// The value of the `name` key of the map `n` when it is a valid name of at most
+// limits::kMaxNameLength characters; "" otherwise (read without changing the node).
+std::string ValidNameIn(const YAML::Node& n) {
+  if (!n.IsMap()) return "";
+  for (const auto& kv : n) {
+    if (kv.first.IsScalar() && kv.first.Scalar() == "name") {
+      const bool ok = kv.second.IsScalar() && IsValidName(kv.second.Scalar()) &&
+                      kv.second.Scalar().size() <= static_cast<size_t>(limits::kMaxNameLength);
+      return ok ? kv.second.Scalar() : std::string();
+    }
+  }
+  return "";
 }
 
 // "%g" of a number, for messages.
@@ -179,7 +194,42 @@ class SceneReader {
   // `shape_ok`: body.shape was read without error (its size is then checked against).
   void ReadDeformable(const MapView& body_map, const MapView::Entry& e, bool shape_ok, Body& body);
   void ReadJoints(const Val& v);
-  void ReadJoint(const Val& v);
+  void ReadJoint(const Val& v, size_t index);
+
+  // Sync groups and scripts (docs/guidance.md, "Synchronisation" and "Scripts"), read after
+  // the bodies and joints they name.
+  void ReadSyncGroups(const Val& v);
+  bool ReadSyncMember(const Val& v, SyncMember& out);
+  void ReadScripts(const Val& v);
+  void ReadScript(const Val& v, std::map<std::string, int>& script_lines);
+  // A script's state names (index and line of the first of each), for `to` and `initial`.
+  struct StateNames {
+    std::map<std::string, std::pair<size_t, int>> index;
+    std::vector<std::string> names;  // in file order, for messages
+  };
+  void ReadScriptState(const Val& v, size_t index, const StateNames& names,
+                       ScriptStateDef& out);
+  bool ReadAction(const Val& v, ScriptAction& out);
+  bool ReadSetPath(const Val& v, ScriptAction& out);
+  bool ReadSet(const Val& v, ScriptAction& out);
+  bool ReadEvent(const Val& v, ScriptEvent& out);
+  // A state named `name`'s index, or -1 after "names an unknown state" at `v`.
+  int ResolveState(const Val& v, const std::string& name, const StateNames& names);
+  // Unreachable states (warnings) and cycles of transitions without `after` (an error) of a
+  // script read without errors; `state_prefixes`: how messages name each state.
+  void CheckScriptGraph(const Script& s, const std::vector<std::string>& state_prefixes);
+  // `map` with exactly one of its known keys (`what`: "an action", "an event"); reports
+  // 0 or 2+ keys at the map and returns false.
+  bool ExactlyOneKey(const MapView& map, const char* what, const std::vector<std::string>& keys);
+  // NAME (the body's translation) or {body, actuator} at `v`, into `out`, the body having that
+  // actuator. `for_script`: a missing actuator's message suggests a disabled one.
+  bool ReadActuatorRef(const Val& v, bool for_script, ActuatorRef& out);
+  // The `body` (required) and `actuator` (default translation) keys of `map`, as above.
+  bool ReadActuatorKeys(MapView& map, bool for_script, ActuatorRef& out);
+  // Reports at `at` when the body of `ref` has no such actuator.
+  bool CheckHasActuator(const Val& at, const ActuatorRef& ref, bool for_script);
+  // "the translation actuator of body 'ball'".
+  std::string ActuatorName(const ActuatorRef& ref) const;
   // Index of the body `name`, reporting "names an unknown body" at `v` when there is none.
   int ResolveBody(const Val& v, const std::string& name);
 
@@ -221,6 +271,21 @@ class SceneReader {
     std::string name;
   };
   std::vector<PendingRelative> pending_relative_;
+  // The actuators the file gives (body index, ActuatorKind), read with errors or not: a
+  // reference to one that failed to read is not reported again as missing.
+  std::set<std::pair<size_t, int>> actuator_given_;
+  // Named joints: index into Model::joints of the first joint of each name, and the line of
+  // the first joint item of each name (for duplicates).
+  std::map<std::string, size_t> joint_index_;
+  std::map<std::string, std::pair<size_t, int>> joint_first_;  // name -> (item index, line)
+  std::vector<std::string> joint_names_;
+  // Bodies with `spawn_time: script` (index, the value), and which a `spawn` action names.
+  struct ScriptSpawned {
+    size_t body;
+    Val value;
+  };
+  std::vector<ScriptSpawned> spawn_by_script_;
+  std::set<int> spawned_;
   std::vector<Diagnostic> warnings_;
   // Top-level values the count limits are checked against (set when read without error).
   std::optional<Val> duration_val_, timestep_val_, substeps_val_, fps_val_;
@@ -253,7 +318,7 @@ void SceneReader::ErrorTogether(const MapView& map, const MapView::Entry& a,
 void SceneReader::Read(const Val& root) {
   MapView top(r_, root,
               {"guidesim", "name", "duration", "timestep", "substeps", "fps", "gravity", "render",
-               "camera", "lights", "materials", "bodies", "joints"});
+               "camera", "lights", "materials", "bodies", "joints", "sync_groups", "scripts"});
   if (!top.ok()) return;
 
   if (auto v = top.Require("guidesim")) {
@@ -329,6 +394,19 @@ void SceneReader::Read(const Val& root) {
     m_.lights = {ambient, sun};
   }
   if (auto v = top.Get("joints")) ReadJoints(*v);
+  // After bodies and joints: groups and scripts name them.
+  if (auto v = top.Get("sync_groups")) ReadSyncGroups(*v);
+  const size_t errors_before_scripts = r_.ErrorCount();
+  if (auto v = top.Get("scripts")) ReadScripts(*v);
+  // A body that waits for a script that never comes (not said when the scripts had errors:
+  // the spawn may be in an action that failed to read).
+  if (r_.ErrorCount() == errors_before_scripts) {
+    for (const ScriptSpawned& b : spawn_by_script_) {
+      if (!spawned_.count(static_cast<int>(b.body))) {
+        Warn(b.value, "is script, but the body never appears: no script spawns it");
+      }
+    }
+  }
 }
 
 std::vector<Diagnostic> SceneReader::TakeWarnings() {
@@ -881,7 +959,13 @@ void SceneReader::ReadBody(const Val& v, size_t index) {
   }
   if (const MapView::Entry* e = map.Find("spawn_time")) {
     b.spawn_time_loc = e->key_loc;
-    r_.Number(e->value, b.spawn_time, Range::NonNegative());
+    if (e->value.node.IsScalar() && e->value.node.Scalar() == "script") {
+      // The body appears when a script's `spawn` action names it.
+      b.spawn_by_script = true;
+      spawn_by_script_.push_back(ScriptSpawned{index, e->value});
+    } else {
+      r_.Number(e->value, b.spawn_time, Range::NonNegative());
+    }
   }
   if (const MapView::Entry* e = map.Find("visual")) ReadVisual(e->value, e->key_loc, b);
   if (const MapView::Entry* e = map.Find("actuators")) {
@@ -1314,9 +1398,16 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
     return;
   }
   const Range alpha_range = Range::Interval(0, 1, true, false);
+  if (map.Find("translation")) {
+    actuator_given_.emplace(body_index, static_cast<int>(ActuatorKind::kTranslation));
+  }
+  if (map.Find("rotation")) {
+    actuator_given_.emplace(body_index, static_cast<int>(ActuatorKind::kRotation));
+  }
   if (const MapView::Entry* e = map.Find("translation")) {
     MapView t(r_, e->value,
-              {"max_force", "alpha", "basic_distance", "compensate", "tension", "loop", "keys"});
+              {"max_force", "alpha", "basic_distance", "compensate", "tension", "loop", "keys",
+               "enabled"});
     if (t.ok()) {
       TranslationActuator a;
       a.loc = e->key_loc;
@@ -1326,6 +1417,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
       if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
       if (auto x = t.Get("tension")) r_.Number(*x, a.tension, Range::Interval(0, 1, false, true));
       if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
+      if (auto x = t.Get("enabled")) r_.Bool(*x, a.enabled);
       if (auto x = t.Require("keys")) {
         if (auto items = r_.List(*x)) {
           if (items->size() < 2) {
@@ -1343,7 +1435,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
   if (const MapView::Entry* e = map.Find("rotation")) {
     MapView t(r_, e->value,
               {"max_torque", "alpha", "basic_angle", "compensate", "loop", "relative_to", "keys",
-               "sync", "face_path"});
+               "sync", "face_path", "enabled"});
     if (t.ok()) {
       RotationActuator a;
       a.loc = e->key_loc;
@@ -1360,6 +1452,7 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
       }
       if (auto x = t.Get("compensate")) r_.Bool(*x, a.compensate);
       if (auto x = t.Get("loop")) r_.Bool(*x, a.loop);
+      if (auto x = t.Get("enabled")) r_.Bool(*x, a.enabled);
       if (auto x = t.Get("relative_to"); x && t.Find("face_path")) {
         r_.Error(*x, "cannot go with face_path (its orientations are the path's, in the world)");
       } else if (x) {
@@ -1467,14 +1560,37 @@ void SceneReader::ReadFacePath(const Val& v, const FileLoc& key_loc, const Body&
 void SceneReader::ReadJoints(const Val& v) {
   auto items = r_.List(v);
   if (!items) return;
-  for (const Val& item : *items) ReadJoint(item.AsItem(item.path));
+  // Names first, so that messages can say `joint 'left_root'`.
+  std::vector<std::string> prefixes(items->size());
+  for (size_t i = 0; i < items->size(); ++i) {
+    prefixes[i] = (*items)[i].path;  // "joints[i]"
+    const std::string name = ValidNameIn((*items)[i].node);
+    if (!name.empty() &&
+        joint_first_.emplace(name, std::make_pair(i, (*items)[i].loc.line)).second) {
+      joint_names_.push_back(name);
+      prefixes[i] = "joint '" + name + "'";
+    }
+  }
+  for (size_t i = 0; i < items->size(); ++i) ReadJoint((*items)[i].AsItem(prefixes[i]), i);
 }
 
-void SceneReader::ReadJoint(const Val& v) {
-  MapView map(r_, v, {"type", "bodies", "anchor", "axis", "limits", "cone"});
+void SceneReader::ReadJoint(const Val& v, size_t index) {
+  MapView map(r_, v, {"name", "type", "bodies", "anchor", "axis", "limits", "cone"});
   if (!map.ok()) return;
   Joint j;
   j.loc = v.loc;
+  bool first_of_name = false;  // the joint that `break_joint: NAME` names
+  if (auto x = map.Get("name")) {
+    if (r_.String(*x, j.name) && CheckName(*x, j.name, "a joint name")) {
+      const auto it = joint_first_.find(j.name);
+      if (it != joint_first_.end() && it->second.first != index) {
+        r_.Error(*x, "'" + j.name + "' is already used by another joint (first at line " +
+                         std::to_string(it->second.second) + ")");
+      } else {
+        first_of_name = true;
+      }
+    }
+  }
   int type = -1;
   if (auto x = map.Require("type")) type = r_.Choice(*x, {"hinge", "ball", "fixed"});
   if (type >= 0) j.type = static_cast<JointType>(type);
@@ -1556,7 +1672,753 @@ void SceneReader::ReadJoint(const Val& v) {
       j.cone = DegToRad(deg);
     }
   }
+  if (first_of_name) joint_index_[j.name] = m_.joints.size();
   m_.joints.push_back(j);
+}
+
+// ---- sync groups and scripts (docs/guidance.md, "Synchronisation" and "Scripts") ----------
+
+namespace {
+
+const char* KindName(ActuatorKind k) {
+  return k == ActuatorKind::kTranslation ? "translation" : "rotation";
+}
+
+bool HasActuator(const Body& b, ActuatorKind k) {
+  return k == ActuatorKind::kTranslation ? b.translation.has_value()
+                                         : b.rotation_actuator.has_value();
+}
+
+// The number of keys of an actuator the body has (face_path: the translation's).
+size_t KeyCount(const Body& b, ActuatorKind k) {
+  return k == ActuatorKind::kTranslation ? b.translation->keys.size()
+                                         : b.rotation_actuator->keys.size();
+}
+
+bool Loops(const Body& b, ActuatorKind k) {
+  return k == ActuatorKind::kTranslation ? b.translation->loop : b.rotation_actuator->loop;
+}
+
+// "a, b and c".
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += (i + 1 == names.size()) ? " and " : ", ";
+    out += names[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string SceneReader::ActuatorName(const ActuatorRef& ref) const {
+  return std::string("the ") + KindName(ref.kind) + " actuator of body '" +
+         m_.bodies[static_cast<size_t>(ref.body)].name + "'";
+}
+
+bool SceneReader::CheckHasActuator(const Val& at, const ActuatorRef& ref, bool for_script) {
+  const Body& b = m_.bodies[static_cast<size_t>(ref.body)];
+  if (HasActuator(b, ref.kind)) return true;
+  // Given in the file but not read: its own errors say why.
+  if (actuator_given_.count({static_cast<size_t>(ref.body), static_cast<int>(ref.kind)})) {
+    return false;
+  }
+  const std::string kind = KindName(ref.kind);
+  r_.Error(at, "names " + ActuatorName(ref) + ", which it does not have" +
+                   (for_script ? " (give it a " + kind +
+                                     " actuator with enabled: false, for the script to enable)"
+                               : std::string()));
+  return false;
+}
+
+bool SceneReader::ReadActuatorKeys(MapView& map, bool for_script, ActuatorRef& out) {
+  ActuatorRef ref;
+  bool ok = true;
+  if (auto b = map.Require("body")) {
+    std::string name;
+    if (r_.String(*b, name, "a body name")) ref.body = ResolveBody(*b, name);
+  }
+  if (ref.body < 0) ok = false;
+  if (auto k = map.Get("actuator")) {
+    const int kind = r_.Choice(*k, {"translation", "rotation"});
+    if (kind < 0) ok = false;
+    if (kind >= 0) ref.kind = static_cast<ActuatorKind>(kind);
+  }
+  if (!ok || !CheckHasActuator(map.self(), ref, for_script)) return false;
+  out = ref;
+  return true;
+}
+
+bool SceneReader::ReadActuatorRef(const Val& v, bool for_script, ActuatorRef& out) {
+  if (v.node.IsMap()) {
+    MapView map(r_, v, {"body", "actuator"});
+    return map.ok() && ReadActuatorKeys(map, for_script, out);
+  }
+  std::string name;
+  if (!r_.String(v, name, "a body name or {body, actuator}")) return false;
+  ActuatorRef ref;
+  ref.body = ResolveBody(v, name);
+  if (ref.body < 0 || !CheckHasActuator(v, ref, for_script)) return false;
+  out = ref;
+  return true;
+}
+
+bool SceneReader::ExactlyOneKey(const MapView& map, const char* what,
+                                const std::vector<std::string>& keys) {
+  const size_t n = map.entries().size();
+  if (n == 1) return true;
+  if (n == 0) {
+    // An unknown key was reported (with a suggestion) already.
+    if (!map.had_unknown_key()) {
+      r_.Error(map.self(), std::string("must have one key, ") + what + ": " +
+                               JoinNames(keys) + " (got an empty map)");
+    }
+    return false;
+  }
+  std::vector<std::string> found;
+  for (const MapView::Entry& e : map.entries()) found.push_back(e.key);
+  r_.Error(map.self(), "has " + std::to_string(n) + " keys (" + JoinNames(found) + "); " + what +
+                           " is a map of exactly one key: give each its own item of the list");
+  return false;
+}
+
+void SceneReader::ReadSyncGroups(const Val& v) {
+  auto items = r_.List(v);
+  if (!items) return;
+  if (items->size() > static_cast<size_t>(limits::kMaxSyncGroups)) {
+    r_.Error(v, "has " + std::to_string(items->size()) + " sync groups; the limit is " +
+                    std::to_string(limits::kMaxSyncGroups) + " sync groups");
+    return;
+  }
+  std::map<std::string, int> group_lines;  // name -> line of the first group of that name
+  // Every actuator in a group so far (body, kind) -> where.
+  struct Place {
+    size_t group;        // index into items
+    std::string label;   // "sync group 'flock'"
+    int line;            // the member's
+  };
+  std::map<std::pair<int, int>, Place> member_of;
+  for (size_t gi = 0; gi < items->size(); ++gi) {
+    const Val& item = (*items)[gi];
+    const std::string valid_name = ValidNameIn(item.node);
+    const std::string prefix = valid_name.empty() ? item.path : "sync group '" + valid_name + "'";
+    MapView map(r_, item.AsItem(prefix), {"name", "tolerance", "members"});
+    if (!map.ok()) continue;
+    SyncGroup g;
+    g.loc = item.loc;
+    if (auto x = map.Require("name")) {
+      if (r_.String(*x, g.name) && CheckName(*x, g.name, "a sync group name")) {
+        const auto [it, fresh] = group_lines.emplace(g.name, x->loc.line);
+        if (!fresh) {
+          r_.Error(*x, "'" + g.name + "' is already used by another sync group (first at line " +
+                           std::to_string(it->second) + ")");
+        }
+      }
+    }
+    if (auto x = map.Get("tolerance")) {
+      PositiveUpTo(*x, g.tolerance, limits::kMaxSyncValue, "key units");
+    }
+    if (auto x = map.Require("members")) {
+      if (auto members = r_.List(*x)) {
+        if (members->size() > static_cast<size_t>(limits::kMaxSyncMembers)) {
+          r_.Error(*x, "has " + std::to_string(members->size()) + " members; the limit is " +
+                           std::to_string(limits::kMaxSyncMembers) + " members per sync group");
+          continue;
+        }
+        if (members->size() < 2) {
+          r_.ErrorInItem(map.self(), x->loc,
+                         "a sync group needs at least 2 members, found " +
+                             std::to_string(members->size()));
+        }
+        for (const Val& mv : *members) {
+          SyncMember member;
+          member.loc = mv.loc;
+          if (!ReadSyncMember(mv, member)) continue;
+          const std::pair<int, int> key{member.actuator.body,
+                                        static_cast<int>(member.actuator.kind)};
+          const auto [it, fresh] = member_of.emplace(key, Place{gi, prefix, mv.loc.line});
+          if (!fresh) {
+            const std::string where =
+                it->second.group == gi ? std::string("this sync group") : it->second.label;
+            r_.Error(mv, "is " + ActuatorName(member.actuator) + ", already a member of " + where +
+                             " (line " + std::to_string(it->second.line) +
+                             "): an actuator can be in one sync group only, once");
+            continue;
+          }
+          g.members.push_back(member);
+        }
+      }
+    }
+    m_.sync_groups.push_back(std::move(g));
+  }
+}
+
+bool SceneReader::ReadSyncMember(const Val& v, SyncMember& out) {
+  if (!v.node.IsMap()) {
+    // A plain name: the body's translation.
+    std::string name;
+    if (!r_.String(v, name, "a body name or a map {body, actuator, offset, rate, beats}")) {
+      return false;
+    }
+    ActuatorRef ref;
+    ref.body = ResolveBody(v, name);
+    if (ref.body < 0 || !CheckHasActuator(v, ref, /*for_script=*/false)) return false;
+    out.actuator = ref;
+    return true;
+  }
+  MapView map(r_, v, {"body", "actuator", "offset", "rate", "beats"});
+  if (!map.ok()) return false;
+  bool ok = ReadActuatorKeys(map, /*for_script=*/false, out.actuator);
+  if (ok && out.actuator.kind == ActuatorKind::kRotation) {
+    const RotationActuator& ra =
+        *m_.bodies[static_cast<size_t>(out.actuator.body)].rotation_actuator;
+    if (ra.sync == RotationSync::kTranslation) {
+      const MapView::Entry* k = map.Find("actuator");
+      r_.Error(k->value, std::string("is rotation, but that rotation has ") +
+                             (ra.face_path ? "face_path" : "sync: translation") +
+                             ": its progress already follows its translation: put the "
+                             "translation in the group");
+      ok = false;
+    }
+  }
+  if (auto x = map.Get("offset")) {
+    double d = 0;
+    if (r_.Number(*x, d)) {
+      if (std::abs(d) > limits::kMaxSyncValue) {
+        r_.Error(*x, "must be within +-" + G(limits::kMaxSyncValue) + " key units (got " +
+                         r_.Describe(x->node) + ")");
+        ok = false;
+      } else {
+        out.offset = d;
+      }
+    } else {
+      ok = false;
+    }
+  }
+  const MapView::Entry* rate = map.Find("rate");
+  const MapView::Entry* beats = map.Find("beats");
+  if (rate && beats) {
+    ErrorTogether(map, *rate, *beats);
+    return false;
+  }
+  if (rate) ok = PositiveUpTo(rate->value, out.rate, limits::kMaxSyncValue, "key units") && ok;
+  if (beats) {
+    double n = 0;
+    if (!PositiveUpTo(beats->value, n, limits::kMaxSyncValue, "loops")) return false;
+    if (!ok) return false;
+    const Body& b = m_.bodies[static_cast<size_t>(out.actuator.body)];
+    if (!Loops(b, out.actuator.kind)) {
+      r_.Error(beats->value, "is only for a looped actuator (rate = beats x its number of keys), "
+                             "but " + ActuatorName(out.actuator) +
+                                 " is an open path: give rate instead");
+      return false;
+    }
+    out.rate = n * static_cast<double>(KeyCount(b, out.actuator.kind));
+  }
+  return ok;
+}
+
+void SceneReader::ReadScripts(const Val& v) {
+  auto items = r_.List(v);
+  if (!items) return;
+  if (items->size() > static_cast<size_t>(limits::kMaxScripts)) {
+    r_.Error(v, "has " + std::to_string(items->size()) + " scripts; the limit is " +
+                    std::to_string(limits::kMaxScripts) + " scripts");
+    return;
+  }
+  std::map<std::string, int> script_lines;
+  for (const Val& item : *items) {
+    const std::string name = ValidNameIn(item.node);
+    ReadScript(item.AsItem(name.empty() ? item.path : "script '" + name + "'"), script_lines);
+  }
+}
+
+void SceneReader::ReadScript(const Val& v, std::map<std::string, int>& script_lines) {
+  const size_t errors_before = r_.ErrorCount();
+  MapView map(r_, v, {"name", "initial", "states"});
+  if (!map.ok()) return;
+  Script s;
+  s.loc = v.loc;
+  if (auto x = map.Require("name")) {
+    if (r_.String(*x, s.name) && CheckName(*x, s.name, "a script name")) {
+      const auto [it, fresh] = script_lines.emplace(s.name, x->loc.line);
+      if (!fresh) {
+        r_.Error(*x, "'" + s.name + "' is already used by another script (first at line " +
+                         std::to_string(it->second) + ")");
+      }
+    }
+  }
+  StateNames names;
+  std::vector<std::string> state_prefixes;
+  bool states_ok = false;
+  if (auto x = map.Require("states")) {
+    if (auto states = r_.List(*x)) {
+      if (states->empty()) {
+        r_.Error(*x, "must have at least 1 state {name, enter, transitions}");
+      } else if (states->size() > static_cast<size_t>(limits::kMaxScriptStates)) {
+        r_.Error(*x, "has " + std::to_string(states->size()) + " states; the limit is " +
+                         std::to_string(limits::kMaxScriptStates) + " states per script");
+      } else {
+        states_ok = true;
+        // Names first: transitions and `initial` may name later states.
+        for (size_t i = 0; i < states->size(); ++i) {
+          const std::string name = ValidNameIn((*states)[i].node);
+          state_prefixes.push_back(v.prefix + ", " +
+                                   (name.empty() ? (*states)[i].path : "state '" + name + "'"));
+          if (!name.empty() &&
+              names.index.emplace(name, std::make_pair(i, (*states)[i].loc.line)).second) {
+            names.names.push_back(name);
+          }
+        }
+        s.states.resize(states->size());
+        for (size_t i = 0; i < states->size(); ++i) {
+          ReadScriptState((*states)[i].AsItem(state_prefixes[i]), i, names, s.states[i]);
+        }
+      }
+    }
+  }
+  if (auto x = map.Get("initial"); x && states_ok) {
+    std::string name;
+    if (r_.String(*x, name, "a state name")) {
+      const int i = ResolveState(*x, name, names);
+      if (i >= 0) s.initial = i;
+    }
+  }
+  if (states_ok && r_.ErrorCount() == errors_before) CheckScriptGraph(s, state_prefixes);
+  m_.scripts.push_back(std::move(s));
+}
+
+int SceneReader::ResolveState(const Val& v, const std::string& name, const StateNames& names) {
+  const auto it = names.index.find(name);
+  if (it != names.index.end()) return static_cast<int>(it->second.first);
+  r_.Error(v, "names an unknown state '" + name + "'" + r_.DidYouMean(name, names.names) +
+                  " (the script's states: " + JoinNames(names.names) + ")");
+  return -1;
+}
+
+void SceneReader::ReadScriptState(const Val& v, size_t index, const StateNames& names,
+                                  ScriptStateDef& out) {
+  out.loc = v.loc;
+  MapView map(r_, v, {"name", "enter", "transitions"});
+  if (!map.ok()) return;
+  if (auto x = map.Require("name")) {
+    if (r_.String(*x, out.name) && CheckName(*x, out.name, "a state name")) {
+      const auto it = names.index.find(out.name);
+      if (it != names.index.end() && it->second.first != index) {
+        r_.Error(*x, "'" + out.name + "' is already used by another state of this script "
+                     "(first at line " + std::to_string(it->second.second) + ")");
+      }
+    }
+  }
+  if (auto x = map.Get("enter")) {
+    if (auto items = r_.List(*x)) {
+      for (const Val& item : *items) {
+        ScriptAction a;
+        a.loc = item.loc;
+        if (ReadAction(item, a)) out.enter.push_back(std::move(a));
+      }
+    }
+  }
+  if (auto x = map.Get("transitions")) {
+    if (auto items = r_.List(*x)) {
+      for (const Val& item : *items) {
+        MapView tm(r_, item, {"when", "to"});
+        if (!tm.ok()) continue;
+        ScriptTransition t;
+        t.loc = item.loc;
+        bool ok = false;
+        if (auto w = tm.Require("when")) {
+          t.when.loc = w->loc;
+          ok = ReadEvent(*w, t.when);
+        }
+        if (auto to = tm.Require("to")) {
+          std::string name;
+          if (r_.String(*to, name, "a state name")) t.to = ResolveState(*to, name, names);
+        }
+        if (ok && t.to >= 0) out.transitions.push_back(std::move(t));
+      }
+    }
+  }
+}
+
+bool SceneReader::ReadAction(const Val& v, ScriptAction& out) {
+  // In the order of ScriptAction::Kind.
+  static const std::vector<std::string> kKinds = {"set_path", "set",   "enable",
+                                                  "disable",  "spawn", "break_joint"};
+  MapView map(r_, v, kKinds);
+  if (!map.ok() || !ExactlyOneKey(map, "an action", kKinds)) return false;
+  const MapView::Entry& e = map.entries().front();
+  out.kind = static_cast<ScriptAction::Kind>(
+      std::find(kKinds.begin(), kKinds.end(), e.key) - kKinds.begin());
+  switch (out.kind) {
+    case ScriptAction::Kind::kSetPath: return ReadSetPath(e.value, out);
+    case ScriptAction::Kind::kSet: return ReadSet(e.value, out);
+    case ScriptAction::Kind::kEnable:
+    case ScriptAction::Kind::kDisable:
+      return ReadActuatorRef(e.value, /*for_script=*/true, out.actuator);
+    case ScriptAction::Kind::kSpawn: {
+      std::string name;
+      if (!r_.String(e.value, name, "a body name")) return false;
+      out.body = ResolveBody(e.value, name);
+      if (out.body < 0) return false;
+      const Body& b = m_.bodies[static_cast<size_t>(out.body)];
+      if (!b.spawn_by_script && !(b.spawn_time > 0)) {
+        r_.Error(e.value, "names body '" + name + "', which is there from the start: give it "
+                          "spawn_time: script (or a spawn_time > 0) to spawn it");
+        return false;
+      }
+      spawned_.insert(out.body);
+      return true;
+    }
+    case ScriptAction::Kind::kBreakJoint: {
+      std::string name;
+      if (!r_.String(e.value, name, "a joint name")) return false;
+      const auto it = joint_index_.find(name);
+      if (it == joint_index_.end()) {
+        r_.Error(e.value, "names an unknown joint '" + name + "'" +
+                              r_.DidYouMean(name, joint_names_) +
+                              (joint_names_.empty() ? "; give the joint a name (joints' key name)"
+                                                    : ""));
+        return false;
+      }
+      out.joint = static_cast<int>(it->second);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SceneReader::ReadSetPath(const Val& v, ScriptAction& out) {
+  MapView map(r_, v, {"body", "actuator", "keys", "tension", "loop"});
+  if (!map.ok()) return false;
+  ActuatorRef ref;
+  if (!ReadActuatorKeys(map, /*for_script=*/true, ref)) return false;
+  out.actuator = ref;
+  const Body& b = m_.bodies[static_cast<size_t>(ref.body)];
+  bool ok = true;
+  std::optional<Val> keys = map.Require("keys");
+  if (!keys) ok = false;
+  if (ref.kind == ActuatorKind::kTranslation) {
+    const TranslationActuator& ta = *b.translation;
+    out.tension = ta.tension;
+    out.loop = ta.loop;
+    if (b.rotation_actuator && b.rotation_actuator->sync == RotationSync::kTranslation &&
+        !b.rotation_actuator->face_path) {
+      r_.Error(v, "gives " + ActuatorName(ref) + " a new path, but its rotation has sync: "
+                  "translation, whose keys belong to the old translation keys (use face_path, "
+                  "or no sync)");
+      return false;
+    }
+    if (auto x = map.Get("tension")) {
+      ok = r_.Number(*x, out.tension, Range::Interval(0, 1, false, true)) && ok;
+    }
+    if (auto x = map.Get("loop")) ok = r_.Bool(*x, out.loop) && ok;
+    if (keys) {
+      if (auto items = r_.List(*keys)) {
+        if (items->size() < 2) {
+          r_.Error(*keys, "must have at least 2 points (got " + std::to_string(items->size()) +
+                              ")");
+          ok = false;
+        }
+        for (const Val& item : *items) {
+          Vec3 p;
+          if (Point(item, p)) {
+            out.keys.push_back(p);
+          } else {
+            ok = false;
+          }
+        }
+      } else {
+        ok = false;
+      }
+    }
+    if (ok) out.slot = m_.script_path_count++;
+    return ok;
+  }
+  const RotationActuator& ra = *b.rotation_actuator;
+  out.loop = ra.loop;
+  if (ra.face_path) {
+    r_.Error(v, "gives " + ActuatorName(ref) + " new keys, but its orientations come from "
+                "face_path (the translation path): give the translation a new path instead");
+    return false;
+  }
+  if (const MapView::Entry* t = map.Find("tension")) {
+    r_.ErrorInItem(map.self(), t->key_loc,
+                   map.KeyPath("tension") + " is only for a translation path (a rotation path "
+                                            "has no tension)");
+    ok = false;
+  }
+  std::optional<Val> loop = map.Get("loop");
+  if (loop) ok = r_.Bool(*loop, out.loop) && ok;
+  if (keys) {
+    if (auto items = r_.List(*keys)) {
+      if (items->size() < 2) {
+        r_.Error(*keys, "must have at least 2 orientations (got " +
+                            std::to_string(items->size()) + ")");
+        ok = false;
+      }
+      for (const Val& item : *items) {
+        Quat q = Quat::Identity();
+        if (ReadRotation(item, q)) {
+          out.rotation_keys.push_back(q);
+        } else {
+          ok = false;
+        }
+      }
+      // sync: translation: key i still belongs to translation key i.
+      if (ok && ra.sync == RotationSync::kTranslation && b.translation) {
+        if (out.rotation_keys.size() != b.translation->keys.size()) {
+          r_.Error(*keys, "must have as many orientations as the translation has keys with "
+                          "sync: translation (rotation key i belongs to translation key i): got " +
+                              std::to_string(out.rotation_keys.size()) + " for " +
+                              std::to_string(b.translation->keys.size()));
+          ok = false;
+        } else if (out.loop != b.translation->loop) {
+          r_.Error(loop ? *loop : v,
+                   std::string("must loop as the translation does with sync: translation "
+                               "(translation loop: ") +
+                       (b.translation->loop ? "true" : "false") + ")");
+          ok = false;
+        }
+      }
+    } else {
+      ok = false;
+    }
+  }
+  if (ok) out.slot = m_.script_rotation_path_count++;
+  return ok;
+}
+
+bool SceneReader::ReadSet(const Val& v, ScriptAction& out) {
+  MapView map(r_, v,
+              {"body", "actuator", "max_force", "max_torque", "basic_distance", "basic_angle"});
+  if (!map.ok()) return false;
+  ActuatorRef ref;
+  if (!ReadActuatorKeys(map, /*for_script=*/true, ref)) return false;
+  out.actuator = ref;
+  const bool translation = ref.kind == ActuatorKind::kTranslation;
+  const char* limit_key = translation ? "max_force" : "max_torque";
+  const char* basic_key = translation ? "basic_distance" : "basic_angle";
+  bool ok = true;
+  // The other kind's keys: name the right one.
+  const std::pair<const char*, const char*> wrong[] = {
+      {translation ? "max_torque" : "max_force", limit_key},
+      {translation ? "basic_angle" : "basic_distance", basic_key}};
+  for (const auto& [key, right] : wrong) {
+    if (const MapView::Entry* e = map.Find(key)) {
+      r_.ErrorInItem(map.self(), e->key_loc,
+                     map.KeyPath(key) + " is not a key of " + ActuatorName(ref) + ": give " +
+                         right);
+      ok = false;
+    }
+  }
+  const MapView::Entry* limit = map.Find(limit_key);
+  const MapView::Entry* basic = map.Find(basic_key);
+  if (!limit && !basic) {
+    if (ok) {
+      r_.Error(v, std::string("must give ") + limit_key + ", " + basic_key +
+                      " or both (the values of " + ActuatorName(ref) + " to change)");
+    }
+    return false;
+  }
+  if (limit) {
+    double x = 0;
+    if (PositiveUpTo(limit->value, x, translation ? limits::kMaxForce : limits::kMaxTorque,
+                     translation ? "N" : "N m")) {
+      out.limit = x;
+    } else {
+      ok = false;
+    }
+  }
+  if (basic) {
+    double x = 0;
+    if (translation) {
+      if (Length(basic->value, x)) {
+        out.basic = x;
+      } else {
+        ok = false;
+      }
+    } else if (r_.Number(basic->value, x, Range::Positive())) {
+      WarnIfRadians(basic->value, x);
+      out.basic = DegToRad(x);
+    } else {
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+bool SceneReader::ReadEvent(const Val& v, ScriptEvent& out) {
+  // In the order of ScriptEvent::Kind.
+  static const std::vector<std::string> kKinds = {"key_reached", "path_end", "contact",
+                                                  "time",        "after",    "path_dist"};
+  MapView map(r_, v, kKinds);
+  if (!map.ok() || !ExactlyOneKey(map, "an event", kKinds)) return false;
+  const MapView::Entry& e = map.entries().front();
+  const Val& x = e.value;
+  out.kind = static_cast<ScriptEvent::Kind>(
+      std::find(kKinds.begin(), kKinds.end(), e.key) - kKinds.begin());
+  switch (out.kind) {
+    case ScriptEvent::Kind::kKeyReached: {
+      MapView km(r_, x, {"body", "actuator", "key"});
+      if (!km.ok()) return false;
+      const bool ref_ok = ReadActuatorKeys(km, /*for_script=*/true, out.actuator);
+      std::optional<Val> key = km.Require("key");
+      if (!key || !r_.Integer(*key, out.key) || !ref_ok) return false;
+      const size_t n =
+          KeyCount(m_.bodies[static_cast<size_t>(out.actuator.body)], out.actuator.kind);
+      if (out.key < 0 || static_cast<size_t>(out.key) >= n) {
+        r_.Error(*key, "must be a key of " + ActuatorName(out.actuator) + ", 0 .. " +
+                           std::to_string(n > 0 ? n - 1 : 0) + " (got " +
+                           r_.Describe(key->node) + ")");
+        return false;
+      }
+      return true;
+    }
+    case ScriptEvent::Kind::kPathEnd: {
+      if (!ReadActuatorRef(x, /*for_script=*/true, out.actuator)) return false;
+      if (Loops(m_.bodies[static_cast<size_t>(out.actuator.body)], out.actuator.kind)) {
+        r_.Error(x, "names " + ActuatorName(out.actuator) +
+                        ", which loops: a loop has no end (use key_reached)");
+        return false;
+      }
+      return true;
+    }
+    case ScriptEvent::Kind::kContact: {
+      const YAML::Node& n = x.node;
+      if (!n.IsSequence() || n.size() != 2) {
+        std::string got = r_.Describe(n);
+        if (n.IsSequence()) got = "a list of " + std::to_string(n.size());
+        r_.Error(x, "must be a list of two body names [a, b] (got " + got + ")");
+        return false;
+      }
+      std::string names[2];
+      bool ok = true;
+      for (size_t i = 0; i < 2; ++i) {
+        const Val item = x.Item(i, n[i]);
+        if (r_.String(item, names[i], "a body name")) {
+          out.bodies[i] = ResolveBody(item, names[i]);
+        }
+        ok = out.bodies[i] >= 0 && ok;
+      }
+      if (ok && out.bodies[0] == out.bodies[1]) {
+        r_.Error(x, "must name two different bodies (got '" + names[0] + "' twice)");
+        return false;
+      }
+      return ok;
+    }
+    case ScriptEvent::Kind::kTime: return r_.Number(x, out.seconds, Range::NonNegative());
+    case ScriptEvent::Kind::kAfter: {
+      double d = 0;
+      if (!r_.Number(x, d)) return false;
+      if (!(d > 0)) {
+        r_.Error(x, "must be > 0 (got " + r_.Describe(x.node) +
+                        "): `after` is a delay since the state was entered; to go on at once, use "
+                        "the event itself, or a positive delay");
+        return false;
+      }
+      out.seconds = d;
+      return true;
+    }
+    case ScriptEvent::Kind::kPathDist: {
+      MapView pm(r_, x, {"body", "above", "for"});
+      if (!pm.ok()) return false;
+      bool ok = true;
+      if (auto b = pm.Require("body")) {
+        std::string name;
+        if (r_.String(*b, name, "a body name")) out.actuator.body = ResolveBody(*b, name);
+        ok = out.actuator.body >= 0 && CheckHasActuator(*b, out.actuator, /*for_script=*/true);
+      } else {
+        ok = false;
+      }
+      if (auto a = pm.Require("above")) {
+        ok = Length(*a, out.above) && ok;
+      } else {
+        ok = false;
+      }
+      if (auto f = pm.Get("for")) ok = r_.Number(*f, out.seconds, Range::NonNegative()) && ok;
+      return ok;
+    }
+  }
+  return false;
+}
+
+void SceneReader::CheckScriptGraph(const Script& s,
+                                   const std::vector<std::string>& state_prefixes) {
+  const size_t n = s.states.size();
+  const size_t initial = static_cast<size_t>(s.initial);
+  // Reachable from the initial state, over every transition.
+  std::vector<bool> reached(n, false);
+  std::vector<size_t> todo{initial};
+  reached[initial] = true;
+  while (!todo.empty()) {
+    const size_t i = todo.back();
+    todo.pop_back();
+    for (const ScriptTransition& t : s.states[i].transitions) {
+      const size_t to = static_cast<size_t>(t.to);
+      if (!reached[to]) {
+        reached[to] = true;
+        todo.push_back(to);
+      }
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (reached[i]) continue;
+    warnings_.push_back(Diagnostic{
+        s.states[i].loc, "state '" + s.states[i].name + "' of script '" + s.name +
+                             "' is never entered: no transition leads to it (from the initial "
+                             "state '" + s.states[initial].name + "')"});
+  }
+  // A cycle of transitions none of which waits (`after`): once its events hold, it would run
+  // for ever within one timestep. Depth-first over those transitions, the initial state's
+  // first; the first cycle found is reported, at the transition that closes it.
+  enum Color { kNew, kOnPath, kDone };
+  std::vector<Color> color(n, kNew);
+  struct Frame {
+    size_t state;
+    size_t next;  // the next transition of `state` to follow
+  };
+  std::vector<Frame> path;
+  std::vector<size_t> starts{initial};
+  for (size_t i = 0; i < n; ++i) starts.push_back(i);
+  for (const size_t start : starts) {
+    if (color[start] != kNew) continue;
+    color[start] = kOnPath;
+    path.push_back(Frame{start, 0});
+    while (!path.empty()) {
+      const size_t at = path.back().state;
+      const size_t k = path.back().next;
+      const std::vector<ScriptTransition>& ts = s.states[at].transitions;
+      if (k == ts.size()) {
+        color[at] = kDone;
+        path.pop_back();
+        continue;
+      }
+      ++path.back().next;
+      const ScriptTransition& t = ts[k];
+      if (t.when.kind == ScriptEvent::Kind::kAfter) continue;
+      const size_t to = static_cast<size_t>(t.to);
+      if (color[to] == kNew) {
+        color[to] = kOnPath;
+        path.push_back(Frame{to, 0});
+        continue;
+      }
+      if (color[to] != kOnPath) continue;
+      // The cycle: `to` .. `at` on the path, then back to `to`.
+      std::string cycle;
+      size_t first = path.size() - 1;
+      while (path[first].state != to) --first;
+      for (size_t i = first; i < path.size(); ++i) {
+        cycle += "'" + s.states[path[i].state].name + "' -> ";
+      }
+      cycle += "'" + s.states[to].name + "'";
+      r_.ErrorAt(t.loc, state_prefixes[at] + ": transitions[" + std::to_string(k) +
+                            "] closes a cycle of transitions without a delay, " + cycle +
+                            ": it could run for ever in one timestep; add an `after:` delay "
+                            "to one of them");
+      return;
+    }
+  }
 }
 
 // ---- entry points -----------------------------------------------------------------------

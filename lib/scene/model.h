@@ -37,6 +37,12 @@ inline constexpr double kMaxAngularSpeed = 1e6;     // |angular_velocity| (unit:
 inline constexpr double kMaxForce = 1e12;           // max_force (unit: N)
 inline constexpr double kMaxTorque = 1e12;          // max_torque (unit: N m)
 inline constexpr double kMaxGravity = 1e4;          // |gravity| (unit: m/s^2)
+// Sync groups and scripts (docs/scene-format.md, "sync_groups" and "scripts").
+inline constexpr int kMaxSyncGroups = 1000;
+inline constexpr int kMaxSyncMembers = 1000;        // members of one sync group
+inline constexpr double kMaxSyncValue = 1e6;        // tolerance, |offset|, rate, beats (key units)
+inline constexpr int kMaxScripts = 1000;
+inline constexpr int kMaxScriptStates = 1000;       // states of one script
 }  // namespace limits
 
 // An sRGB colour, components in [0, 1] (as written in the file).
@@ -99,6 +105,9 @@ struct TranslationActuator {
   // TimedTranslationParam) with this travel time T (unit: s, from the body's spawn_time to
   // the last key; a loop: one lap), and never waits. Unset: the guided target.
   std::optional<double> timed_arrival;
+  // Scene key `enabled` (default true): false makes the actuator apply nothing and its target
+  // wait at the path's start until a script's `enable` action (docs/guidance.md, "Scripts").
+  bool enabled = true;
   FileLoc loc;
 };
 
@@ -135,6 +144,7 @@ struct RotationActuator {
   // Not a scene key: set by `render --compare timed`, as TranslationActuator::timed_arrival
   // (TimedRotationParam: uniform in the path's parameter).
   std::optional<double> timed_arrival;
+  bool enabled = true;           // as TranslationActuator::enabled
   FileLoc loc;
 };
 
@@ -174,6 +184,9 @@ struct Body {
   int material = -1;             // index into Model::materials
   double spawn_time = 0;         // (unit: s)
   std::optional<FileLoc> spawn_time_loc;  // set when the file gives spawn_time
+  // `spawn_time: script`: the body appears only when a script's `spawn` action names it
+  // (spawn_time is then 0, unused).
+  bool spawn_by_script = false;
   std::optional<Visual> visual;
   std::optional<TranslationActuator> translation;
   std::optional<RotationActuator> rotation_actuator;
@@ -185,6 +198,7 @@ struct Body {
 enum class JointType { kHinge, kBall, kFixed };
 
 struct Joint {
+  std::string name;              // scene key `name` (optional): what `break_joint` names
   JointType type = JointType::kHinge;
   std::array<int, 2> bodies{-1, -1};  // parent, child: indices into Model::bodies
   std::optional<Vec3> anchor;    // world at t = 0 (unit: m)
@@ -232,6 +246,110 @@ struct Camera {
   double fov = DegToRad(45);     // vertical field of view (unit: rad)
 };
 
+// --- Synchronisation (docs/guidance.md, "Synchronisation" and "Scripts") ---------------------
+
+enum class ActuatorKind { kTranslation, kRotation };
+
+// One actuator of one body, as sync groups and scripts name it: `{body: NAME, actuator:
+// translation | rotation}` (actuator defaults to translation).
+struct ActuatorRef {
+  int body = -1;                 // index into Model::bodies; the body has that actuator
+  ActuatorKind kind = ActuatorKind::kTranslation;
+};
+
+// A member of a sync group. Its progress is p = u / rate + offset, u its target's parameter
+// (key units). Scene keys: body, actuator, offset, and one of rate or beats (a looped
+// actuator: rate = beats x its key count, so `beats` whole loops per group key interval).
+struct SyncMember {
+  ActuatorRef actuator;
+  double offset = 0;             // key units added to the progress: 1 = one key behind
+  double rate = 1;               // the member's key units per unit of group progress, > 0
+  FileLoc loc;
+};
+
+// Scene key `sync_groups`: actuators whose targets advance together. Each timestep, after
+// every member's own advance (section 3), no target may be more than `tolerance` ahead of the
+// slowest member's progress: u <= rate (p_min + tolerance - offset), never backwards. Members
+// whose body has not appeared, whose actuator is disabled, or whose open path is done hold
+// nobody back. The timed drive (render --compare timed) ignores groups.
+struct SyncGroup {
+  std::string name;
+  double tolerance = 0.1;        // group key units, > 0
+  std::vector<SyncMember> members;  // at least 2, each actuator in at most one group
+  FileLoc loc;
+};
+
+// What a script transition waits for (the `when:` mapping, exactly one key).
+struct ScriptEvent {
+  enum class Kind {
+    kKeyReached,   // key_reached: {body, actuator, key}: the target's parameter >= key
+    kPathEnd,      // path_end: NAME or {body, actuator}: an open path's target at its last key
+    kContact,      // contact: [A, B]: a contact between A and B started in the last timestep
+    kTime,         // time: t: the simulation time >= t (unit: s)
+    kAfter,        // after: d: d seconds since the script entered this state (unit: s)
+    kPathDist,     // path_dist: {body, above, for}: the body's path_dist > above for `for` s
+  };
+  Kind kind = Kind::kTime;
+  ActuatorRef actuator;          // key_reached, path_end; path_dist: translation
+  int key = 0;                   // key_reached
+  std::array<int, 2> bodies{-1, -1};  // contact: indices into Model::bodies, a != b
+  double seconds = 0;            // time, after; path_dist: the duration (for)
+  double above = 0;              // path_dist threshold (unit: m)
+  FileLoc loc;
+};
+
+// What entering a state does (the `enter:` list, one key per item).
+struct ScriptAction {
+  enum class Kind {
+    kSetPath,      // set_path: {body, actuator, keys, tension?, loop?}: a new path, target at 0
+    kSet,          // set: {body, actuator, max_force|max_torque, basic_distance|basic_angle}
+    kEnable,       // enable: NAME or {body, actuator}
+    kDisable,      // disable: NAME or {body, actuator}
+    kSpawn,        // spawn: NAME: the body appears now (if it has not yet)
+    kBreakJoint,   // break_joint: NAME: the joint stops acting, for good
+  };
+  Kind kind = Kind::kEnable;
+  ActuatorRef actuator;          // set_path, set, enable, disable
+  // set_path: the keys (translation: world points; rotation: orientations, relative_to as
+  // the actuator's), tension and loop (default: the actuator's), and its slot: index into
+  // CompiledModel::script_paths / script_rotation_paths, in file order.
+  std::vector<Vec3> keys;
+  std::vector<Quat> rotation_keys;
+  double tension = 0;
+  bool loop = false;
+  int slot = -1;
+  std::optional<double> limit;   // set: max_force (N) or max_torque (N m)
+  std::optional<double> basic;   // set: basic_distance (m) or basic_angle (rad)
+  int body = -1;                 // spawn
+  int joint = -1;                // break_joint: index into Model::joints
+  FileLoc loc;
+};
+
+struct ScriptTransition {
+  ScriptEvent when;
+  int to = -1;                   // index into Script::states
+  FileLoc loc;
+};
+
+struct ScriptStateDef {
+  std::string name;
+  std::vector<ScriptAction> enter;
+  std::vector<ScriptTransition> transitions;  // tried in file order; the first that holds fires
+  FileLoc loc;
+};
+
+// Scene key `scripts`: a finite-state graph (the paper's conclusion: "a finite-state graph
+// layer to add synchronization constraints"). One state at a time; every timestep, before
+// the guidance, the scripts are run in file order: a transition whose event holds enters its
+// state (its `enter` actions, in order), whose transitions are tried at once too (a chain of
+// transitions in one timestep; cycles without an `after` delay are refused).
+struct Script {
+  std::string name;
+  int initial = 0;               // index into states (scene key `initial`; default the first)
+  std::vector<ScriptStateDef> states;
+  FileLoc loc;
+};
+
 struct Model {
   std::string file;              // the scene file as given on the command line
   std::string name;
@@ -246,6 +364,10 @@ struct Model {
   std::vector<Material> materials;  // named materials first, then inline ones, then the default
   std::vector<Body> bodies;
   std::vector<Joint> joints;
+  std::vector<SyncGroup> sync_groups;
+  std::vector<Script> scripts;
+  // The number of set_path actions of each actuator kind (their slots are 0 .. n-1).
+  int script_path_count = 0, script_rotation_path_count = 0;
   FileLoc duration_loc;          // the `duration` value, where count limits are reported
   std::optional<FileLoc> timestep_loc;  // the `timestep` value, when the file gives it
 

@@ -167,6 +167,8 @@ class Reader {
   // Everything reported so far, sorted by position in the file (stable).
   std::vector<Diagnostic> TakeSorted();
   bool HasErrors() const { return !errors_.empty(); }
+  // The number of errors reported so far (to tell whether a part of the file had any).
+  size_t ErrorCount() const { return errors_.size(); }
 
  private:
   std::string file_;

@@ -309,6 +309,11 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     contacts_csv.emplace(o.contacts_csv);
     if (Status s = contacts_csv->Open(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
+  std::optional<AtomicFile> events_csv;
+  if (!o.events_csv.empty()) {
+    events_csv.emplace(o.events_csv);
+    if (Status s = events_csv->Open(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
   // The cache, and where the simulation starts: t = 0, or the checkpoint --resume found.
   std::optional<World> world;
   std::optional<FrameSampler> sampler;
@@ -344,6 +349,15 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     world.emplace(model);
     sampler.emplace(*world);
   }
+  // The scripts' transitions (small: a few per script), kept until the end.
+  std::string event_rows = std::string(EventsHeader()) + "\n";
+  auto log_transitions = [&]() {
+    for (const ScriptLogEntry& e : world->script_log()) {
+      if (events_csv) AppendEventRow(*world, e, &event_rows);
+      if (o.on_transition) o.on_transition(world->DescribeTransition(e));
+    }
+  };
+  if (world->state().step == 0) log_transitions();  // the scripts' start
   world->SetProfile(o.profile);
   sampler->SetProfile(o.profile);
   std::string rows;
@@ -379,6 +393,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   // After every timestep: telemetry, a checkpoint every checkpoint_every frames.
   auto after_step = [&]() {
     progress.Update(static_cast<long>(world->state().step));
+    log_transitions();
     if (csv || contacts_csv) {
       PhaseTimer timer(o.profile, Phase::kWrite);
       if (csv) AppendTelemetryRows(*world, &rows);
@@ -422,6 +437,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   if (const int sig = stop_signal(); sig != 0) {
     csv.reset();  // removes the temporary file: no partial CSV is left
     contacts_csv.reset();
+    events_csv.reset();
     result.exit = ShotExit::kInterrupted;
     result.signal = sig;
     return result;
@@ -445,6 +461,12 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   }
   if (cache.is_open()) {
     if (Status s = cache.Finish(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  }
+  if (events_csv) {
+    if (std::fwrite(event_rows.data(), 1, event_rows.size(), events_csv->file()) != event_rows.size()) {
+      return Fail(ShotExit::kFailure, "cannot write '" + o.events_csv + "': " + std::strerror(errno));
+    }
+    if (Status s = events_csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
   if (csv || contacts_csv) {
     if (!flush_rows()) {

@@ -86,6 +86,9 @@ struct SimulateShotOptions {
   std::string scene_path;        // its bytes go into the cache's scene hash
   std::string csv;               // telemetry CSV ("" none)
   std::string contacts_csv;      // contacts CSV ("" none)
+  std::string events_csv;        // the scripts' transitions (EventsHeader; "" none)
+  // Called with each script transition as it fires (World::DescribeTransition), for -v.
+  std::function<void(const std::string&)> on_transition;
   std::string cache;             // simulation cache ("" none)
   int checkpoint_every = 25;     // frames between the cache's checkpoints
   bool resume = false;           // continue the cache from its last checkpoint

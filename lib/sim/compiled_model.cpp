@@ -1,5 +1,7 @@
 #include "sim/compiled_model.h"
 
+#include <limits>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -39,7 +41,8 @@ double BoundingRadius(const Shape& shape, const Vec3& centre) {
 RigidInfo MakeRigidInfo(const Body& body) {
   RigidInfo info;
   info.is_static = body.is_static;
-  info.spawn_time = body.spawn_time;
+  // A body a script spawns has no time of its own (World::SpawnBodies never wakes it).
+  info.spawn_time = body.spawn_by_script ? std::numeric_limits<double>::infinity() : body.spawn_time;
   if (body.is_static) return info;
   const MassProperties p = BodyMassProperties(body);
   info.mass = p.mass;
@@ -102,6 +105,31 @@ Model CoreModel(const Model& model) {
   return out;
 }
 
+std::vector<std::array<int, 2>> WatchedPairs(const Model& model) {
+  std::vector<std::array<int, 2>> pairs;
+  for (const Script& script : model.scripts) {
+    for (const ScriptStateDef& st : script.states) {
+      for (const ScriptTransition& t : st.transitions) {
+        if (t.when.kind != ScriptEvent::Kind::kContact) continue;
+        const std::array<int, 2> pair{std::min(t.when.bodies[0], t.when.bodies[1]),
+                                      std::max(t.when.bodies[0], t.when.bodies[1])};
+        if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end()) pairs.push_back(pair);
+      }
+    }
+  }
+  return pairs;
+}
+
+int PathDistEvents(const Model& model) {
+  int n = 0;
+  for (const Script& script : model.scripts) {
+    for (const ScriptStateDef& st : script.states) {
+      for (const ScriptTransition& t : st.transitions) n += t.when.kind == ScriptEvent::Kind::kPathDist;
+    }
+  }
+  return n;
+}
+
 CompiledModel::CompiledModel(const Model& m)
     : model(m),
       h(m.timestep / m.substeps),
@@ -133,6 +161,35 @@ CompiledModel::CompiledModel(const Model& m)
     }
     if (body.rotation_actuator) {
       rotation_paths[i].emplace(body.rotation_actuator->keys, body.rotation_actuator->loop);
+    }
+  }
+  // The scripts: their set_path paths, and the transitions' slots.
+  watched_pairs = WatchedPairs(m);
+  for (const Script& script : m.scripts) {
+    std::vector<int>& first = first_transition.emplace_back();
+    for (const ScriptStateDef& st : script.states) {
+      first.push_back(static_cast<int>(event_slot.size()));
+      for (const ScriptAction& a : st.enter) {
+        if (a.kind != ScriptAction::Kind::kSetPath) continue;
+        // The reader numbers the slots in this order (file order), one kind at a time.
+        if (a.actuator.kind == ActuatorKind::kTranslation) {
+          script_paths.emplace_back(a.keys, a.tension, a.loop);
+        } else {
+          script_rotation_paths.emplace_back(a.rotation_keys, a.loop);
+        }
+      }
+      for (const ScriptTransition& t : st.transitions) {
+        int slot = -1;
+        if (t.when.kind == ScriptEvent::Kind::kContact) {
+          const std::array<int, 2> pair{std::min(t.when.bodies[0], t.when.bodies[1]),
+                                        std::max(t.when.bodies[0], t.when.bodies[1])};
+          slot = static_cast<int>(std::find(watched_pairs.begin(), watched_pairs.end(), pair) -
+                                  watched_pairs.begin());
+        } else if (t.when.kind == ScriptEvent::Kind::kPathDist) {
+          slot = path_dist_events++;
+        }
+        event_slot.push_back(slot);
+      }
     }
   }
   // Joined bodies never collide with each other.

@@ -3,6 +3,7 @@
 // the key-frame splines, materials, the collision geometry and the joint frames. Everything
 // that changes lives in State (world.h); a State and the CompiledModel of its Model are all a
 // World is, so a World made from a copy of a State continues exactly as the original.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -42,6 +43,11 @@ struct FleshInfo {
 // flesh lies within their margins (see World::DetectContacts).
 Model CoreModel(const Model& model);
 
+// The watched pairs of the scripts' contact events (distinct, a < b, in file order) and the
+// number of their path_dist events: the sizes of State::pairs_touching and above_since.
+std::vector<std::array<int, 2>> WatchedPairs(const Model& model);
+int PathDistEvents(const Model& model);
+
 struct CompiledModel {
   // `model` must outlive this.
   explicit CompiledModel(const Model& model);
@@ -54,6 +60,17 @@ struct CompiledModel {
   std::vector<double> friction, restitution;  // per body
   std::vector<std::optional<CardinalSpline>> paths;      // per body, translation actuator
   std::vector<std::optional<QuatSpline>> rotation_paths;  // per body, rotation actuator
+  // The paths of the scripts' set_path actions, by slot (ScriptAction::slot).
+  std::vector<CardinalSpline> script_paths;
+  std::vector<QuatSpline> script_rotation_paths;
+  // The scripts' transitions numbered in file order (script, state, transition): the first
+  // one of each state, [script][state]; and per transition, its slot in the state that
+  // remembers between timesteps (State::pairs_touching for a contact event, State::above_since
+  // for path_dist), or -1.
+  std::vector<std::vector<int>> first_transition;
+  std::vector<int> event_slot;
+  std::vector<std::array<int, 2>> watched_pairs;  // contact events' pairs (a < b), by slot
+  int path_dist_events = 0;
   std::vector<std::optional<FleshInfo>> flesh;  // per body: set for deformable bodies
   bool has_flesh = false;        // some body is deformable
   Model core_model;              // the Model with cores for shapes (CoreModel)

@@ -230,8 +230,10 @@ bool JointSolver::empty() const { return joints_.empty(); }
 size_t JointSolver::size() const { return joints_.size(); }
 
 void JointSolver::WarmStart(std::vector<SolverBody>* bodies,
-                            const std::vector<JointImpulse>& impulses) const {
+                            const std::vector<JointImpulse>& impulses,
+                            const std::vector<char>& broken) const {
   for (size_t k = 0; k < joints_.size(); ++k) {
+    if (!broken.empty() && broken[k]) continue;
     const Joint& j = joints_[k];
     const JointImpulse& imp = impulses[k];
     SolverBody& A = (*bodies)[j.a];
@@ -257,14 +259,14 @@ void JointSolver::WarmStart(std::vector<SolverBody>* bodies,
 }
 
 void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias,
-                        std::vector<JointImpulse>* impulses) const {
+                        std::vector<JointImpulse>* impulses, const std::vector<char>& broken) const {
   const Softness soft = MakeSoft(std::min(kJointHertz, kJointHertzCap / h), kJointDampingRatio, h);
   for (size_t k = 0; k < joints_.size(); ++k) {
     const Joint& j = joints_[k];
     JointImpulse& imp = (*impulses)[k];
     SolverBody& A = (*bodies)[j.a];
     SolverBody& B = (*bodies)[j.b];
-    if (A.inv_mass == 0 && B.inv_mass == 0) {
+    if ((A.inv_mass == 0 && B.inv_mass == 0) || (!broken.empty() && broken[k])) {
       imp.linear.setZero();
       imp.angular.setZero();
       imp.lower_impulse = imp.upper_impulse = imp.cone_impulse = 0;

@@ -35,12 +35,14 @@ class JointSolver {
 
   bool empty() const;
   size_t size() const;
-  // Re-applies the accumulated impulses of the previous substep.
-  void WarmStart(std::vector<SolverBody>* bodies, const std::vector<JointImpulse>& impulses) const;
+  // Re-applies the accumulated impulses of the previous substep. `broken` (empty, or one
+  // flag per joint: State::joints_broken) leaves out the joints a script broke.
+  void WarmStart(std::vector<SolverBody>* bodies, const std::vector<JointImpulse>& impulses,
+                 const std::vector<char>& broken = {}) const;
   // One sweep over the joints, accumulating into *impulses; `use_bias` corrects the position
-  // error (Solve), else only velocities (Relax).
+  // error (Solve), else only velocities (Relax). Broken joints keep zero impulses.
   void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias,
-             std::vector<JointImpulse>* impulses) const;
+             std::vector<JointImpulse>* impulses, const std::vector<char>& broken = {}) const;
 
   // World distance between the two anchor points of joint j (unit: m).
   double AnchorSeparation(const std::vector<SolverBody>& bodies, size_t j) const;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/bytes.h"
+#include "sim/compiled_model.h"
 
 namespace guidesim {
 namespace {
@@ -90,6 +91,30 @@ void EncodeState(const State& s, std::string* out) {
   w.I64(s.contacts_max);
   w.I64(s.substeps_last);
   w.String(s.failure);
+  // The scripts' part, only when the scene has scripts (the state of a scene without stays
+  // byte for byte what it was before scripts existed).
+  if (s.script_state.empty()) return;
+  for (const GuidanceState& g : s.guidance) {
+    w.Bool(g.translation_on);
+    w.Bool(g.rotation_on);
+    w.F64(g.max_force);
+    w.F64(g.basic_distance);
+    w.F64(g.max_torque);
+    w.F64(g.basic_angle);
+    w.I64(g.path_slot);
+    w.I64(g.rotation_path_slot);
+  }
+  w.U64(s.script_state.size());
+  for (size_t k = 0; k < s.script_state.size(); ++k) {
+    w.I64(s.script_state[k]);
+    w.F64(s.script_entered[k]);
+  }
+  w.U64(s.pairs_touching.size());
+  for (char c : s.pairs_touching) w.Bool(c != 0);
+  w.U64(s.above_since.size());
+  for (double t : s.above_since) w.F64(t);
+  w.U64(s.joints_broken.size());
+  for (char c : s.joints_broken) w.Bool(c != 0);
 }
 
 std::string EncodeState(const State& state) {
@@ -174,6 +199,40 @@ Status DecodeState(std::string_view bytes, const Model& model, State* out) {
   s.contacts_max = static_cast<int>(r.I64());
   const std::int64_t substeps_last = r.I64();
   s.failure = r.String(kMaxFailureBytes);
+  if (model.scripts.empty()) {
+    for (size_t i = 0; i < n; ++i) ResetControls(model.bodies[i], &s.guidance[i]);
+  } else {
+    bool fits = true;
+    auto slot_ok = [&](std::int64_t slot, int count) { return slot >= -1 && slot < count; };
+    for (GuidanceState& g : s.guidance) {
+      g.translation_on = r.Bool();
+      g.rotation_on = r.Bool();
+      g.max_force = r.F64();
+      g.basic_distance = r.F64();
+      g.max_torque = r.F64();
+      g.basic_angle = r.F64();
+      const std::int64_t p = r.I64(), rp = r.I64();
+      fits = fits && slot_ok(p, model.script_path_count) && slot_ok(rp, model.script_rotation_path_count);
+      g.path_slot = static_cast<int>(p);
+      g.rotation_path_slot = static_cast<int>(rp);
+    }
+    const size_t scripts = r.Count(16);
+    fits = fits && scripts == model.scripts.size();
+    for (size_t k = 0; k < scripts && fits && r.ok(); ++k) {
+      const std::int64_t st = r.I64();
+      fits = st >= 0 && static_cast<size_t>(st) < model.scripts[k].states.size();
+      s.script_state.push_back(static_cast<int>(st));
+      s.script_entered.push_back(r.F64());
+    }
+    if (fits) {
+      for (size_t k = r.Count(1); k > 0 && r.ok(); --k) s.pairs_touching.push_back(r.Bool());
+      for (size_t k = r.Count(8); k > 0 && r.ok(); --k) s.above_since.push_back(r.F64());
+      for (size_t k = r.Count(1); k > 0 && r.ok(); --k) s.joints_broken.push_back(r.Bool());
+      fits = s.joints_broken.size() == joints && s.pairs_touching.size() == WatchedPairs(model).size() &&
+             s.above_since.size() == static_cast<size_t>(PathDistEvents(model));
+    }
+    if (!fits && r.ok()) return Status::Error("simulation state's scripts differ from the scene's");
+  }
   if (!r.ok() || !r.AtEnd()) return Status::Error("simulation state is damaged (bad length)");
   if (substeps_last < 0 || substeps_last > FleshContacts::kMaxSubsteps) {
     return Status::Error("simulation state is damaged (" + std::to_string(substeps_last) +

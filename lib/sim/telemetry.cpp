@@ -11,6 +11,22 @@ const char* TelemetryHeader() {
          "fz,f_sat,ext_fx,ext_fy,ext_fz,target_ru,rot_err,mx,my,mz,m_sat";
 }
 
+const char* EventsHeader() { return "time,script,from,to,event"; }
+
+void AppendEventRow(const World& world, const ScriptLogEntry& e, std::string* out) {
+  const Script& script = world.model().scripts[static_cast<size_t>(e.script)];
+  AppendNumber(e.time, out);
+  *out += ',';
+  *out += script.name;
+  *out += ',';
+  if (e.from >= 0) *out += script.states[static_cast<size_t>(e.from)].name;
+  *out += ',';
+  *out += script.states[static_cast<size_t>(e.to)].name;
+  *out += ',';
+  *out += e.event;
+  *out += '\n';
+}
+
 const char* ContactsHeader() {
   return "time,body_a,body_b,kind,fn,fx,fy,fz,tx,ty,tz,depth_a,depth_b,area,cop_x,cop_y,cop_z,"
          "nx,ny,nz,substeps";

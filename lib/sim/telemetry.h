@@ -20,6 +20,13 @@ void AppendTelemetryRows(const World& world, std::string* out);
 const char* ContactsHeader();
 void AppendContactRows(const World& world, std::string* out);
 
+// The events CSV (simulate --events-csv; docs/guidance.md, "Scripts"): one row per script
+// transition, in the order they fired: time (s), script, from (empty at the script's start),
+// to, and the event ("start", "contact a b", "key_reached b 3", "after 1.5", ...). Names
+// are plain (the name rule has no comma or quote), so no field needs quoting.
+const char* EventsHeader();
+void AppendEventRow(const World& world, const ScriptLogEntry& e, std::string* out);
+
 // The shortest decimal text that reads back to exactly `value` (std::to_chars).
 void AppendNumber(double value, std::string* out);
 

@@ -37,17 +37,33 @@ World::World(const Model& model) : compiled_(model), flesh_(compiled_) {
       s.v = body.velocity;
       s.w = body.angular_velocity;
     }
-    s.active = body.spawn_time <= 0;
+    s.active = body.spawn_time <= 0 && !body.spawn_by_script;
     state_.bodies.push_back(s);
   }
   state_.guidance.resize(model.bodies.size());
   for (size_t i = 0; i < model.bodies.size(); ++i) {
     state_.guidance[i].has_translation = compiled_.paths[i].has_value();
     state_.guidance[i].has_rotation = compiled_.rotation_paths[i].has_value();
+    ResetControls(model.bodies[i], &state_.guidance[i]);
   }
   state_.joint_impulses.resize(model.joints.size());
   Init();
+  InitScripts();  // the scripts enter their initial states (and go on from them at t = 0)
   Guide();  // the actuator forces of the first timestep
+}
+
+void ResetControls(const Body& body, GuidanceState* g) {
+  if (body.translation) {
+    g->translation_on = body.translation->enabled;
+    g->max_force = body.translation->max_force;
+    g->basic_distance = body.translation->basic_distance;
+  }
+  if (body.rotation_actuator) {
+    g->rotation_on = body.rotation_actuator->enabled;
+    g->max_torque = body.rotation_actuator->max_torque;
+    g->basic_angle = body.rotation_actuator->basic_angle;
+  }
+  g->path_slot = g->rotation_path_slot = -1;
 }
 
 World::World(const Model& model, State state)
@@ -67,6 +83,27 @@ void World::Init() {
   solver_bodies_.resize(n);
   n_ = compiled_.model.substeps;
   h_ = compiled_.h;
+  pair_now_.assign(compiled_.watched_pairs.size(), 0);
+  // The pairs of the joints a script broke collide again.
+  query_.restored.clear();
+  for (size_t j = 0; j < state_.joints_broken.size(); ++j) {
+    if (!state_.joints_broken[j]) continue;
+    const std::array<int, 2>& b = compiled_.model.joints[j].bodies;
+    query_.restored.push_back({std::min(b[0], b[1]), std::max(b[0], b[1])});
+  }
+}
+
+const CardinalSpline* World::CurrentPath(size_t i) const {
+  if (!compiled_.paths[i]) return nullptr;
+  const int slot = state_.guidance[i].path_slot;
+  return slot < 0 ? &*compiled_.paths[i] : &compiled_.script_paths[static_cast<size_t>(slot)];
+}
+
+const QuatSpline* World::CurrentRotationPath(size_t i) const {
+  if (!compiled_.rotation_paths[i]) return nullptr;
+  const int slot = state_.guidance[i].rotation_path_slot;
+  return slot < 0 ? &*compiled_.rotation_paths[i]
+                  : &compiled_.script_rotation_paths[static_cast<size_t>(slot)];
 }
 
 namespace {
@@ -121,6 +158,8 @@ void World::Step(const SubstepObserver& observer) {
   if (!started_ && !CheckHealth()) return;
   started_ = true;
   std::fill(in_contact_.begin(), in_contact_.end(), 0);
+  script_log_.clear();
+  std::fill(pair_now_.begin(), pair_now_.end(), 0);
   DetectContacts();
   if (failed()) return;
   // A new substep length h' (a deformable impact's, DetectContacts): symplectic Euler keeps
@@ -164,6 +203,7 @@ void World::Step(const SubstepObserver& observer) {
   state_.substeps_last = compiled_.has_flesh ? n_ : 0;
   {
     PhaseTimer timer(profile_, Phase::kGuide);
+    RunScripts();  // the scripts' events of the timestep, and their actions
     Guide();  // sense, target and actuate for the next timestep
   }
   if (profile_) ++profile_->steps;
@@ -212,11 +252,26 @@ void World::Guide() {
     touching_[static_cast<size_t>(p.a)] = 1;
     touching_[static_cast<size_t>(p.b)] = 1;
   }
+  // Every body's own targets first, then the sync groups' limit on them, then the actuators
+  // (a body's guidance reads no other body's, so this order gives what one pass would).
+  const bool groups = !compiled_.model.sync_groups.empty();
+  if (groups) {
+    group_prev_.resize(2 * state_.guidance.size());
+    for (size_t i = 0; i < state_.guidance.size(); ++i) {
+      group_prev_[2 * i] = state_.guidance[i].target_u;
+      group_prev_[2 * i + 1] = state_.guidance[i].target_ru;
+    }
+  }
   for (size_t i = 0; i < state_.guidance.size(); ++i) {
     GuidanceState& g = state_.guidance[i];
     if (!(g.has_translation || g.has_rotation) || !state_.bodies[i].active) continue;
     Sense(i);
     Target(i);
+  }
+  if (groups) ApplySyncGroups();
+  for (size_t i = 0; i < state_.guidance.size(); ++i) {
+    GuidanceState& g = state_.guidance[i];
+    if (!(g.has_translation || g.has_rotation) || !state_.bodies[i].active) continue;
     Actuate(i, compiled_.model.substeps);
   }
 }
@@ -279,18 +334,21 @@ void World::Sense(size_t i) {
 
 // Targets (section 3): each moves forward along its path to stay at the basic distance
 // (angle) from the body, and waits while the body is farther. The rotation target comes first:
-// the translation target is measured from the guided point, which depends on it.
+// the translation target is measured from the guided point, which depends on it. A disabled
+// actuator's target waits where it is (docs/guidance.md, "Scripts").
 void World::Target(size_t i) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = compiled_.model.bodies[i];
   if (g.has_rotation) {
     const RotationActuator& ra = *body.rotation_actuator;
-    const QuatSpline& path = *compiled_.rotation_paths[i];
+    const QuatSpline& path = *CurrentRotationPath(i);
     const Quat frame = ra.relative_to_index >= 0
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();
     const Quat& q = state_.bodies[i].q;
-    if (ra.face_path) {
+    if (!g.rotation_on) {
+      // Disabled: the target stays.
+    } else if (ra.face_path) {
       // face_path: the orientation heading along the translation path at the translation
       // target (of the previous timestep, as sync: translation), math/path_frame.h.
       g.target_ru = std::max(g.target_ru, g.target_u);
@@ -302,44 +360,66 @@ void World::Target(size_t i) {
       // never goes back. The timed drive follows the timed translation target alone.
       const double own = ra.timed_arrival
                              ? g.target_u
-                             : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+                             : AdvanceRotationTarget(path, g.target_ru, frame, q, g.basic_angle).u;
       g.target_ru = std::max(g.target_ru, std::min(own, g.target_u));
     } else {
       // render --compare timed: the clock's target, which never waits (control/target.h).
       g.target_ru = ra.timed_arrival
                         ? TimedRotationParam(path, state_.time, body.spawn_time, *ra.timed_arrival)
-                        : AdvanceRotationTarget(path, g.target_ru, frame, q, ra.basic_angle).u;
+                        : AdvanceRotationTarget(path, g.target_ru, frame, q, g.basic_angle).u;
     }
-    if (ra.face_path) {
-      const TranslationActuator& ta = *body.translation;
-      const double gn = compiled_.model.gravity.norm();
-      const Vec3 world_up = gn > 0 ? Vec3(-compiled_.model.gravity / gn) : Vec3::UnitY();
-      const double dt = compiled_.model.timestep;
-      // The previous target lends its heading where the path stops (its first step: the body).
-      const Quat previous = state_.step == 0 && g.target_ru == 0 ? q : g.target_q;
-      g.target_q = PathFrameOrientation(*compiled_.paths[i], g.target_ru, ra.face_path->forward,
-                                        ra.face_path->up, world_up, ra.face_path->bank,
-                                        ta.alpha * ta.basic_distance / dt,
-                                        gn > 0 ? gn : kStandardGravity, previous);
-    } else {
-      g.target_q = (frame * path.Eval(g.target_ru)).normalized();
-    }
-    g.rot_err = QuatAngleBetween(q, g.target_q);
-    g.rotation_settled = touching_[i] && !ra.loop && g.target_ru >= path.MaxParam() &&
-                         g.rot_err < kSettledFraction * ra.basic_angle;
+    EvaluateRotationTarget(i);
   }
   if (g.has_translation) {
     const TranslationActuator& ta = *body.translation;
-    const CardinalSpline& path = *compiled_.paths[i];
+    const CardinalSpline& path = *CurrentPath(i);
     const Vec3 x = GuidedPosition(i);
-    g.target_u = ta.timed_arrival
-                     ? TimedTranslationParam(path, state_.time, body.spawn_time, *ta.timed_arrival)
-                     : AdvanceTranslationTarget(path, g.target_u, x, ta.basic_distance).u;
-    g.target = path.Eval(g.target_u);
-    path.Nearest(x, &g.path_dist);
-    g.translation_settled = touching_[i] && !ta.loop && g.target_u >= path.MaxParam() &&
-                            (g.target - x).norm() < kSettledFraction * ta.basic_distance;
+    if (g.translation_on) {
+      g.target_u = ta.timed_arrival
+                       ? TimedTranslationParam(path, state_.time, body.spawn_time, *ta.timed_arrival)
+                       : AdvanceTranslationTarget(path, g.target_u, x, g.basic_distance).u;
+    }
+    EvaluateTranslationTarget(i, x);
   }
+}
+
+// The rotation target's orientation at its parameter target_ru, its error and settling.
+void World::EvaluateRotationTarget(size_t i) {
+  GuidanceState& g = state_.guidance[i];
+  const Body& body = compiled_.model.bodies[i];
+  const RotationActuator& ra = *body.rotation_actuator;
+  const QuatSpline& path = *CurrentRotationPath(i);
+  const Quat& q = state_.bodies[i].q;
+  if (ra.face_path) {
+    const double gn = compiled_.model.gravity.norm();
+    const Vec3 world_up = gn > 0 ? Vec3(-compiled_.model.gravity / gn) : Vec3::UnitY();
+    const double dt = compiled_.model.timestep;
+    // The previous target lends its heading where the path stops (its first step: the body).
+    const Quat previous = state_.step == 0 && g.target_ru == 0 ? q : g.target_q;
+    g.target_q = PathFrameOrientation(*CurrentPath(i), g.target_ru, ra.face_path->forward,
+                                      ra.face_path->up, world_up, ra.face_path->bank,
+                                      body.translation->alpha * g.basic_distance / dt,
+                                      gn > 0 ? gn : kStandardGravity, previous);
+  } else {
+    const Quat frame = ra.relative_to_index >= 0
+                           ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
+                           : Quat::Identity();
+    g.target_q = (frame * path.Eval(g.target_ru)).normalized();
+  }
+  g.rot_err = QuatAngleBetween(q, g.target_q);
+  g.rotation_settled = touching_[i] && !path.loop() && g.target_ru >= path.MaxParam() &&
+                       g.rot_err < kSettledFraction * g.basic_angle;
+}
+
+// The translation target's point at its parameter target_u, the guided point x's distance
+// to the path, and settling.
+void World::EvaluateTranslationTarget(size_t i, const Vec3& x) {
+  GuidanceState& g = state_.guidance[i];
+  const CardinalSpline& path = *CurrentPath(i);
+  g.target = path.Eval(g.target_u);
+  path.Nearest(x, &g.path_dist);
+  g.translation_settled = touching_[i] && !path.loop() && g.target_u >= path.MaxParam() &&
+                          (g.target - x).norm() < kSettledFraction * g.basic_distance;
 }
 
 // Actuators (section 4): the law's force and torque (eqs 3, 6, 7, matched to the integrator),
@@ -353,18 +433,28 @@ void World::Actuate(size_t i, int n) {
     const TranslationActuator& ta = *body.translation;
     const BodyState& b = state_.bodies[i];
     // The force acts at the centre of mass, and moves the guided point with it (eq 3).
-    Vec3 f = TranslationLaw(compiled_.info[i].mass, GuidedPosition(i), b.v, g.target, ta.alpha, dt, n);
-    if (ta.compensate) f -= g.external_force;
-    g.force = ClampNorm(f, ta.max_force, &g.force_saturated);
+    if (g.translation_on) {
+      Vec3 f = TranslationLaw(compiled_.info[i].mass, GuidedPosition(i), b.v, g.target, ta.alpha, dt, n);
+      if (ta.compensate) f -= g.external_force;
+      g.force = ClampNorm(f, g.max_force, &g.force_saturated);
+    } else {
+      g.force.setZero();  // disabled: nothing, and the sensor goes on learning
+      g.force_saturated = false;
+    }
     g.predicted_x = PredictPosition(compiled_.info[i].mass, b.x, b.v, g.force, dt, n);
   }
   if (g.has_rotation) {
     const RotationActuator& ra = *body.rotation_actuator;
     const BodyState& b = state_.bodies[i];
     const Mat3 J = WorldInertia(i);
-    Vec3 m = RotationLaw(J, b.q, b.w, g.target_q, ra.alpha, dt, n);
-    if (ra.compensate) m -= g.external_torque;
-    g.torque = ClampNorm(m, ra.max_torque, &g.torque_saturated);
+    if (g.rotation_on) {
+      Vec3 m = RotationLaw(J, b.q, b.w, g.target_q, ra.alpha, dt, n);
+      if (ra.compensate) m -= g.external_torque;
+      g.torque = ClampNorm(m, g.max_torque, &g.torque_saturated);
+    } else {
+      g.torque.setZero();
+      g.torque_saturated = false;
+    }
     g.predicted_q = PredictOrientation(J, b.q, b.w, g.torque, dt, n);
   }
   g.predicted = true;
@@ -490,7 +580,7 @@ void World::Substep(int k) {
   if (constrained) {
     PhaseTimer timer(profile_, Phase::kSolve);
     if (!compiled_.joints.empty()) {
-      compiled_.joints.WarmStart(&solver_bodies_, state_.joint_impulses);
+      compiled_.joints.WarmStart(&solver_bodies_, state_.joint_impulses, state_.joints_broken);
     }
     solver_.WarmStart(&solver_bodies_);
     SolveConstraints(/*use_bias=*/true);
@@ -510,6 +600,7 @@ void World::Substep(int k) {
     for (const FleshPair& p : flesh_.pairs()) {
       if (p.patch.touching) in_contact_[static_cast<size_t>(p.a)] = in_contact_[static_cast<size_t>(p.b)] = 1;
     }
+    if (!pair_now_.empty()) MarkWatchedPairs();
   }
   StoreSolverBodies();
   ++state_.substep;
@@ -543,7 +634,8 @@ void World::ApplyForces() {
 // (the paper's displacement constraints), or without it (the relax sweep).
 void World::SolveConstraints(bool use_bias) {
   if (!compiled_.joints.empty()) {
-    compiled_.joints.Solve(&solver_bodies_, h_, use_bias, &state_.joint_impulses);
+    compiled_.joints.Solve(&solver_bodies_, h_, use_bias, &state_.joint_impulses,
+                           state_.joints_broken);
   }
   solver_.Solve(&solver_bodies_, h_, use_bias);
   if (!flesh_.empty()) flesh_.SolveFriction(&solver_bodies_);

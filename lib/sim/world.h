@@ -51,6 +51,24 @@ struct GuidanceState {
   Quat predicted_q = Quat::Identity();
   bool rotation_settled = false;
   bool predicted = false;        // a prediction exists (from the second timestep on)
+  // What scripts change (docs/guidance.md, "Scripts"); at t = 0 the Model's values. A
+  // disabled actuator applies nothing and its target waits; its sensor goes on learning.
+  bool translation_on = true, rotation_on = true;
+  double max_force = 0, basic_distance = 0;  // (unit: N, m)
+  double max_torque = 0, basic_angle = 0;    // (unit: N m, rad)
+  int path_slot = -1;            // -1: the actuator's keys; else a set_path's slot
+  int rotation_path_slot = -1;
+};
+
+// The Model's values of what scripts change (GuidanceState::translation_on .. path_slot).
+void ResetControls(const Body& body, GuidanceState* g);
+
+// One transition of a script (World::script_log, simulate --events-csv).
+struct ScriptLogEntry {
+  double time = 0;               // (unit: s)
+  int script = -1;               // index into Model::scripts
+  int from = -1, to = -1;        // states; from = -1: the script's start
+  std::string event;             // what fired, e.g. "contact striker ball_b"
 };
 
 // Everything that changes during a run, at a timestep boundary. With the Model it is the
@@ -72,6 +90,15 @@ struct State {
   int substeps_last = 0;
   // Empty while the simulation is sound; else why it stopped (World::failure()).
   std::string failure;
+  // The scripts (Model::scripts; all empty without): per script its state and the time it
+  // entered it; per watched pair (CompiledModel::watched_pairs) whether they touched in the
+  // last timestep; per path_dist event since when path_dist has been above its threshold
+  // (-1: it is not); per joint, broken by a script.
+  std::vector<int> script_state;
+  std::vector<double> script_entered;
+  std::vector<char> pairs_touching;
+  std::vector<double> above_since;
+  std::vector<char> joints_broken;
 };
 
 class World {
@@ -169,6 +196,17 @@ class World {
   using ContactSoftnessFn = std::function<ContactSoftness(const Contact&)>;
   void SetContactSoftness(ContactSoftnessFn fn) { softness_fn_ = std::move(fn); }
 
+  // The script transitions of the last Step (or, before the first, of the scripts' start at
+  // t = 0), in the order they fired: a script's chain in one timestep, scripts in file order.
+  const std::vector<ScriptLogEntry>& script_log() const { return script_log_; }
+  // "t = 1.24 s: script relay: wait -> run (contact striker ball_b)".
+  std::string DescribeTransition(const ScriptLogEntry& e) const;
+
+  // The path body i's translation target is on now (its keys, or a script's set_path), or
+  // null without a translation actuator; rotation likewise.
+  const CardinalSpline* CurrentPath(size_t i) const;
+  const QuatSpline* CurrentRotationPath(size_t i) const;
+
   // Times the phases of every following Step into *profile (null: no timing, the default).
   void SetProfile(StepProfile* profile) { profile_ = profile; }
 
@@ -185,6 +223,17 @@ class World {
   void Integrate(bool constrained);
   void SpawnBodies();
   bool CheckHealth();
+  // Synchronisation (docs/guidance.md): the sync groups' limit on the targets of this
+  // timestep, and the scripts' events and actions at the timestep boundary.
+  void ApplySyncGroups();
+  void EvaluateTranslationTarget(size_t i, const Vec3& x);
+  void EvaluateRotationTarget(size_t i);
+  void RunScripts();
+  bool EventHolds(size_t script, const ScriptTransition& t, int slot) const;
+  void RunAction(const ScriptAction& a);
+  void UpdateScriptMemory();
+  void MarkWatchedPairs();
+  void InitScripts();
 
   Vec3 GuidedPosition(size_t i) const;
   Mat3 WorldInertia(size_t i) const;
@@ -214,6 +263,9 @@ class World {
   std::int64_t substeps_capped_ = 0;
   std::vector<std::vector<SurfacePiece>> frame_pieces_;  // scratch of FleshMeshes
   std::vector<deform::Partner> frame_partners_;
+  std::vector<double> group_prev_;  // scratch: the members' target parameters before Target
+  std::vector<char> pair_now_;   // scratch: watched pairs pushed in this timestep
+  std::vector<ScriptLogEntry> script_log_;
   StepProfile* profile_ = nullptr;
   bool started_ = false;         // Step has checked the state it started from (CheckHealth)
 };

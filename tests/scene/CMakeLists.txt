@@ -5,3 +5,4 @@ guidesim_test(scene_reader_robustness_test SOURCES reader_robustness_test.cpp LI
 guidesim_test(scene_asset_path_test SOURCES asset_path_test.cpp LIBS guidesim_scene)
 guidesim_test(scene_step_count_test SOURCES step_count_test.cpp LIBS guidesim_scene)
 guidesim_test(scene_deformable_test SOURCES deformable_test.cpp LIBS guidesim_scene)
+guidesim_test(scene_sync_script_loader_test SOURCES sync_script_loader_test.cpp LIBS guidesim_scene)
