@@ -318,12 +318,14 @@ int RunSimulate(const SimulateArgs& args) {
   if (!args.cache.empty()) {
     kept = "; '" + args.cache + "' holds the frames made so far: continue it with --resume";
   }
+  std::string unwritten;  // the CSVs an interrupted run does not write
+  for (const std::string* f : {&args.csv, &args.contacts_csv, &args.events_csv}) {
+    if (!f->empty()) unwritten += "; '" + *f + "' not written";
+  }
   switch (r.exit) {
     case ShotExit::kInterrupted:
       std::fprintf(stderr, "guidesim simulate: interrupted (%s) after %lld of %lld steps%s%s\n",
-                   SignalName(r.signal), done, steps,
-                   args.csv.empty() ? "" : ("; '" + args.csv + "' not written").c_str(),
-                   kept.c_str());
+                   SignalName(r.signal), done, steps, unwritten.c_str(), kept.c_str());
       return 128 + r.signal;  // 130 for SIGINT, 143 for SIGTERM, as shells report them
     case ShotExit::kFailure:
     case ShotExit::kUsage:

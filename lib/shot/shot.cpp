@@ -448,13 +448,24 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     result.exit = ShotExit::kFailure;
     result.world_failed = true;
     result.error = world->failure();
-    if (csv || contacts_csv) {
-      const std::string names = csv && contacts_csv ? "'" + o.csv + "' and '" + o.contacts_csv + "'"
-                                : csv             ? "'" + o.csv + "'"
-                                                  : "'" + o.contacts_csv + "'";
+    if (csv || contacts_csv || events_csv) {
+      std::vector<std::string> files;
+      for (const std::string* f : {&o.csv, &o.contacts_csv, &o.events_csv}) {
+        if (!f->empty()) files.push_back("'" + *f + "'");
+      }
+      std::string names = files[0];
+      for (size_t k = 1; k < files.size(); ++k) {
+        names += (k + 1 == files.size() ? " and " : ", ") + files[k];
+      }
+      const bool events_written =
+          !events_csv ||
+          (std::fwrite(event_rows.data(), 1, event_rows.size(), events_csv->file()) ==
+               event_rows.size() &&
+           events_csv->Commit().ok());
       const bool written = flush_rows() && (!csv || csv->Commit().ok()) &&
-                           (!contacts_csv || contacts_csv->Commit().ok());
-      result.note = written ? names + " hold the steps before it"
+                           (!contacts_csv || contacts_csv->Commit().ok()) && events_written;
+      const bool one = files.size() == 1;
+      result.note = written ? names + (one ? " holds" : " hold") + " the steps before it"
                             : names + " could not be written either";
     }
     return result;

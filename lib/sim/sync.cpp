@@ -3,9 +3,10 @@
 // constraints" between the actuators of one body and of several. Two parts of World::Step:
 //   sync groups  after every member's own target advance (section 3), no member's target may
 //                be more than the tolerance ahead of the slowest member (ApplySyncGroups);
-//   scripts      at every timestep boundary, before the guidance, each script's transitions
-//                are tried against the events of the timestep, and the states they enter
-//                change the actuators, spawn bodies or break joints (RunScripts).
+//   scripts      at every timestep boundary, once the targets are found and before the
+//                actuators, each script's transitions are tried against the events of the
+//                timestep, and the states they enter change the actuators, spawn bodies or
+//                break joints (RunScripts).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -232,10 +233,15 @@ void World::RunScripts() {
   state_.pairs_touching = pair_now_;
 }
 
-// An action of a state entered: it changes the State only, and takes effect in the guidance
-// that follows (World::Guide), so the timestep after the event.
+// An action of a state entered: it changes the State, and the body it changes gets its
+// targets again at this boundary (World::Guide), so the forces of the next timestep follow it.
 void World::RunAction(const ScriptAction& a) {
   const size_t i = static_cast<size_t>(a.actuator.body);
+  if (a.kind == ScriptAction::Kind::kSpawn) {
+    retarget_[static_cast<size_t>(a.body)] = 1;
+  } else if (a.kind != ScriptAction::Kind::kBreakJoint) {
+    retarget_[i] = 1;
+  }
   const bool translation = a.actuator.kind == ActuatorKind::kTranslation;
   switch (a.kind) {
     case ScriptAction::Kind::kSetPath: {
@@ -246,14 +252,19 @@ void World::RunAction(const ScriptAction& a) {
         g.path_slot = a.slot;
         g.target_u = 0;
         g.translation_settled = false;
+        if (!group_prev_.empty()) group_prev_[2 * i] = 0;  // a sync group holds it from 0
         const RotationActuator* ra = compiled_.model.bodies[i].rotation_actuator
                                          ? &*compiled_.model.bodies[i].rotation_actuator
                                          : nullptr;
-        if (ra && ra->face_path) g.target_ru = 0;  // it heads along the new path
+        if (ra && ra->face_path) {
+          g.target_ru = 0;  // it heads along the new path
+          if (!group_prev_.empty()) group_prev_[2 * i + 1] = 0;
+        }
       } else {
         g.rotation_path_slot = a.slot;
         g.target_ru = 0;
         g.rotation_settled = false;
+        if (!group_prev_.empty()) group_prev_[2 * i + 1] = 0;
       }
       break;
     }

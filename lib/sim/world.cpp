@@ -48,8 +48,7 @@ World::World(const Model& model) : compiled_(model), flesh_(compiled_) {
   }
   state_.joint_impulses.resize(model.joints.size());
   Init();
-  InitScripts();  // the scripts enter their initial states (and go on from them at t = 0)
-  Guide();  // the actuator forces of the first timestep
+  Guide(/*start=*/true);  // the actuator forces of the first timestep; the scripts start
 }
 
 void ResetControls(const Body& body, GuidanceState* g) {
@@ -203,8 +202,7 @@ void World::Step(const SubstepObserver& observer) {
   state_.substeps_last = compiled_.has_flesh ? n_ : 0;
   {
     PhaseTimer timer(profile_, Phase::kGuide);
-    RunScripts();  // the scripts' events of the timestep, and their actions
-    Guide();  // sense, target and actuate for the next timestep
+    Guide(/*start=*/false);  // sense, target, scripts and actuate for the next timestep
   }
   if (profile_) ++profile_->steps;
 }
@@ -238,8 +236,11 @@ bool World::CheckHealth() {
 }
 
 // The guidance of the paper's Figure 2, for every active guided body, at the start of a
-// timestep: sense (eqs 8, 9), target (section 3), actuate (eqs 3, 6, 7).
-void World::Guide() {
+// timestep: sense (eqs 8, 9), target (section 3), actuate (eqs 3, 6, 7). Between the targets
+// and the actuators, the scripts see this boundary's targets and path distances, and the
+// bodies their actions change get their targets again; then the sync groups hold their
+// members' targets (docs/guidance.md, "Synchronisation").
+void World::Guide(bool start) {
   // Bodies that touched another body during the last timestep (see Sense).
   std::fill(touching_.begin(), touching_.end(), 0);
   for (const Contact& c : contacts_) {
@@ -267,6 +268,21 @@ void World::Guide() {
     if (!(g.has_translation || g.has_rotation) || !state_.bodies[i].active) continue;
     Sense(i);
     Target(i);
+  }
+  if (!compiled_.model.scripts.empty()) {
+    retarget_.assign(state_.guidance.size(), 0);
+    if (start) {
+      InitScripts();  // the initial states, entered at t = 0 (and what follows from them)
+    } else {
+      RunScripts();
+    }
+    for (size_t i = 0; i < retarget_.size(); ++i) {
+      const GuidanceState& g = state_.guidance[i];
+      if (!retarget_[i] || !(g.has_translation || g.has_rotation) || !state_.bodies[i].active) {
+        continue;
+      }
+      Target(i);  // from where its target is now, with what the action changed
+    }
   }
   if (groups) ApplySyncGroups();
   for (size_t i = 0; i < state_.guidance.size(); ++i) {

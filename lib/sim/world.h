@@ -212,7 +212,7 @@ class World {
 
  private:
   // The paper's Figure 2, one function per phase (see Step).
-  void Guide();
+  void Guide(bool start);
   void Sense(size_t i);
   void Target(size_t i);
   void Actuate(size_t i, int substeps);
@@ -265,6 +265,7 @@ class World {
   std::vector<deform::Partner> frame_partners_;
   std::vector<double> group_prev_;  // scratch: the members' target parameters before Target
   std::vector<char> pair_now_;   // scratch: watched pairs pushed in this timestep
+  std::vector<char> retarget_;   // scratch: bodies a script action changed at this boundary
   std::vector<ScriptLogEntry> script_log_;
   StepProfile* profile_ = nullptr;
   bool started_ = false;         // Step has checked the state it started from (CheckHealth)

@@ -13,3 +13,5 @@ guidesim_test(app_contacts_cli_test SOURCES contacts_cli_test.cpp LIBS guidesim_
 add_dependencies(app_contacts_cli_test guidesim)
 guidesim_test(app_compare_cli_test SOURCES compare_cli_test.cpp LIBS guidesim_io guidesim_shot)
 add_dependencies(app_compare_cli_test guidesim)
+guidesim_test(app_script_cli_test SOURCES script_cli_test.cpp LIBS guidesim_core)
+add_dependencies(app_script_cli_test guidesim)
