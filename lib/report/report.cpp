@@ -107,8 +107,13 @@ struct ActuatorAcc {
   bool closest_set = false;
 
   // One sample: u the target's parameter, error path_dist or rot_err, effort |F|/Fmax.
-  void Add(double t, double u, double error, double effort, bool saturated, double end_distance) {
+  void Add(double t, double u, double error, double effort, bool saturated, double end_distance,
+           bool off, double timestep) {
     ++r.steps;
+    if (off) {
+      ++r.disabled_steps;
+      if (!r.arrived) r.disabled_before_arrival += timestep;
+    }
     if (saturated) ++r.saturated_steps;
     sum_effort += effort;
     r.peak_effort = std::max(r.peak_effort, effort);
@@ -138,7 +143,7 @@ struct ActuatorAcc {
     // Waiting: the parameter did not advance while the target was not at an open path's end.
     const double previous = have_previous ? previous_u : 0.0;
     const bool previous_at_end = !r.loop && previous >= max_param;
-    if (!previous_at_end && u <= previous) ++r.wait_steps;
+    if (!previous_at_end && u <= previous && !off) ++r.wait_steps;
     have_previous = true;
     previous_u = u;
     // Arrival.
@@ -178,6 +183,7 @@ struct ActuatorAcc {
     }
     a.beyond_time = static_cast<double>(a.beyond_steps) * timestep;
     a.wait_time = static_cast<double>(a.wait_steps) * timestep;
+    a.disabled_time = static_cast<double>(a.disabled_steps) * timestep;
     return a;
   }
 };
@@ -274,6 +280,17 @@ struct ReportBuilder::Impl {
         }
       }
     }
+    // The sync groups the actuators are in: their waits may be the group's.
+    for (const SyncGroup& g : m.sync_groups) {
+      for (const SyncMember& member : g.members) {
+        const int k = slot[static_cast<size_t>(member.actuator.body)];
+        if (k < 0) continue;
+        BodyAcc& acc = bodies[static_cast<size_t>(k)];
+        std::optional<ActuatorAcc>& a =
+            member.actuator.kind == ActuatorKind::kTranslation ? acc.translation : acc.rotation;
+        if (a) a->r.sync_group = g.name;
+      }
+    }
   }
 
   std::int64_t BucketOf(double t) const {
@@ -296,7 +313,7 @@ struct ReportBuilder::Impl {
       ActuatorAcc& a = *b.translation;
       const double effort = a.r.limit > 0 ? s.force.norm() / a.r.limit : 0;
       a.Add(s.time, s.target_u, s.path_dist, effort, s.force_saturated,
-            (s.position - a.last_key).norm());
+            (s.position - a.last_key).norm(), s.translation_off, dt);
       const double ext = s.external_force.norm();
       a.AddExternal(s.time, ext);
       b.path_dist.Add(bucket, s.time, s.path_dist);
@@ -310,7 +327,8 @@ struct ReportBuilder::Impl {
     if (b.rotation && s.has_rotation) {
       ActuatorAcc& a = *b.rotation;
       const double effort = a.r.limit > 0 ? s.torque.norm() / a.r.limit : 0;
-      a.Add(s.time, s.target_ru, s.rot_err, effort, s.torque_saturated, s.rot_err);
+      a.Add(s.time, s.target_ru, s.rot_err, effort, s.torque_saturated, s.rot_err,
+            s.rotation_off, dt);
       b.rot_err.Add(bucket, s.time, s.rot_err);
       b.torque_ratio.Add(bucket, s.time, effort);
     }
@@ -399,13 +417,16 @@ void FlagsOf(const BodyReport& b, const ActuatorReport& a, ShotReport* out) {
              Time(a.longest_beyond.end) + " s"});
   }
   if (a.arrived && a.cruise_time > 0) {
-    const double taken = a.arrival_time - b.spawn_time;
+    const double taken = a.arrival_time - b.spawn_time - a.disabled_before_arrival;
     if (taken > kLateNoteRatio * a.cruise_time) {
       out->notes.push_back(
           {NoteLevel::kAmber, b.body,
            b.name + " reached its last " + (a.rotation ? "orientation key" : "key") + " at " +
                Time(a.arrival_time) + " s, " + Num(taken / a.cruise_time) + " × the " +
-               Num(a.cruise_time) + " s its keys take at the cruise speed"});
+               Num(a.cruise_time) + " s its keys take at the cruise speed" +
+               (a.disabled_before_arrival > 0
+                    ? " (not counting the " + Time(a.disabled_before_arrival) + " s it was disabled)"
+                    : "")});
     }
   }
   if (a.rotation && a.basic > 0 && a.worst_error > kRotationLagNote * a.basic) {
@@ -420,7 +441,15 @@ void FlagsOf(const BodyReport& b, const ActuatorReport& a, ShotReport* out) {
                           b.name + ": the " + ActuatorName(a.rotation) + " target waited " +
                               Time(a.wait_time) + " s (" + std::to_string(a.wait_steps) +
                               " timesteps) for the body to come within the basic " +
-                              (a.rotation ? "angle" : "distance")});
+                              (a.rotation ? "angle" : "distance") +
+                              (a.sync_group.empty() ? ""
+                                                    : ", or for its sync group '" + a.sync_group + "'")});
+  }
+  if (a.disabled_steps > 0) {
+    out->notes.push_back({NoteLevel::kGrey, b.body,
+                          b.name + ": the " + ActuatorName(a.rotation) + " actuator was disabled " +
+                              Time(a.disabled_time) + " s (" + std::to_string(a.disabled_steps) +
+                              " timesteps: enabled: false, or disabled by a script)"});
   }
 }
 

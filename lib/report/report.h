@@ -79,6 +79,12 @@ struct ActuatorReport {
   // sample's (the first sample: from 0) while that one was not at the end of an open path.
   std::int64_t wait_steps = 0;
   double wait_time = 0;          // wait_steps x timestep (s)
+  // Disabled (enabled: false, a script's disable): those samples are not waits. Counted in
+  // all, and before the arrival (what the arrival's delay leaves out).
+  std::int64_t disabled_steps = 0;
+  double disabled_time = 0;      // disabled_steps x timestep (s)
+  double disabled_before_arrival = 0;  // (s)
+  std::string sync_group;        // the sync group the actuator is in ("" none)
   // Arrival (open paths only): the first sample whose target is at the end of the path and
   // whose body is within basic of the last key (translation: the frame origin's distance to
   // the last key; rotation: rot_err, the angle to the target, then the last key).

@@ -105,7 +105,11 @@ std::vector<std::pair<std::string, std::string>> ActuatorRows(const BodyReport& 
   } else {
     rows.push_back({err + " over " + basic, "never"});
   }
-  rows.push_back({"target waited", Seconds(a.wait_time) + " (" + Steps(a.wait_steps) + ")"});
+  rows.push_back({"target waited", Seconds(a.wait_time) + " (" + Steps(a.wait_steps) + ")" +
+                                       (a.sync_group.empty() ? "" : ", in sync group " + a.sync_group)});
+  if (a.disabled_steps > 0) {
+    rows.push_back({"disabled", Seconds(a.disabled_time) + " (" + Steps(a.disabled_steps) + ")"});
+  }
   const std::string speed_unit = rot ? "°/s" : " m/s";
   const double speed = rot ? RadToDeg(a.cruise_speed) : a.cruise_speed;
   rows.push_back({std::string(a.loop ? "path (one lap)" : "path"),
@@ -116,10 +120,13 @@ std::vector<std::pair<std::string, std::string>> ActuatorRows(const BodyReport& 
   if (a.loop) {
     arrival = "none: the path is a loop";
   } else if (a.arrived) {
-    const double taken = a.arrival_time - body.spawn_time;
+    const double taken = a.arrival_time - body.spawn_time - a.disabled_before_arrival;
     arrival = Seconds(a.arrival_time);
-    if (body.spawn_time > 0) arrival += " (" + Seconds(taken) + " after its spawn)";
-    arrival += "; at cruise speed " + Seconds(body.spawn_time + a.cruise_time);
+    if (body.spawn_time > 0) arrival += " (" + Seconds(a.arrival_time - body.spawn_time) + " after its spawn)";
+    if (a.disabled_before_arrival > 0) {
+      arrival += " (" + Seconds(a.disabled_before_arrival) + " of it disabled)";
+    }
+    arrival += "; at cruise speed " + Seconds(body.spawn_time + a.disabled_before_arrival + a.cruise_time);
     if (a.cruise_time > 0) arrival += ": " + Num(taken / a.cruise_time) + " × the cruise time";
   } else {
     arrival = "never (at cruise speed: " + Seconds(body.spawn_time + a.cruise_time) + "); ";

@@ -66,6 +66,8 @@ void FrameSampler::GatherStep() {
       s.external_force = g.external_force;
     }
     s.in_contact = world_.in_contact(i);
+    s.translation_off = g.has_translation && !g.translation_on;
+    s.rotation_off = g.has_rotation && !g.rotation_on;
     s.has_rotation = g.has_rotation;
     if (g.has_rotation) {
       s.target_ru = g.target_ru;

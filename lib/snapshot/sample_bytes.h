@@ -16,7 +16,8 @@ inline constexpr std::size_t kGuideSampleBytes = 4 + 8 + 3 * 8 + 4 * 8 + 1 + 8 +
 // The flags byte: which actuators, which of them saturated, contact. Other bits are refused.
 inline constexpr std::uint8_t kSampleHasTranslation = 1, kSampleForceSaturated = 2,
                               kSampleHasRotation = 4, kSampleTorqueSaturated = 8,
-                              kSampleInContact = 16;
+                              kSampleInContact = 16, kSampleTranslationOff = 32,
+                              kSampleRotationOff = 64;
 
 inline void PutGuideSample(ByteWriter& w, const GuideSample& s) {
   auto vec = [&](const Vec3& v) {
@@ -35,7 +36,9 @@ inline void PutGuideSample(ByteWriter& w, const GuideSample& s) {
                                  (s.force_saturated ? kSampleForceSaturated : 0) |
                                  (s.has_rotation ? kSampleHasRotation : 0) |
                                  (s.torque_saturated ? kSampleTorqueSaturated : 0) |
-                                 (s.in_contact ? kSampleInContact : 0)));
+                                 (s.in_contact ? kSampleInContact : 0) |
+                                 (s.translation_off ? kSampleTranslationOff : 0) |
+                                 (s.rotation_off ? kSampleRotationOff : 0)));
   w.F64(s.target_u);
   vec(s.target);
   w.F64(s.path_dist);
@@ -64,7 +67,8 @@ inline bool GetGuideSample(ByteReader& r, GuideSample* s) {
     return false;
   }
   if ((flags & ~(kSampleHasTranslation | kSampleForceSaturated | kSampleHasRotation |
-                 kSampleTorqueSaturated | kSampleInContact)) != 0) {
+                 kSampleTorqueSaturated | kSampleInContact | kSampleTranslationOff |
+                 kSampleRotationOff)) != 0) {
     return false;
   }
   s->body = body;
@@ -74,6 +78,8 @@ inline bool GetGuideSample(ByteReader& r, GuideSample* s) {
   s->has_rotation = (flags & kSampleHasRotation) != 0;
   s->torque_saturated = (flags & kSampleTorqueSaturated) != 0;
   s->in_contact = (flags & kSampleInContact) != 0;
+  s->translation_off = (flags & kSampleTranslationOff) != 0;
+  s->rotation_off = (flags & kSampleRotationOff) != 0;
   return true;
 }
 

@@ -54,6 +54,9 @@ struct GuideSample {
   Vec3 torque{0, 0, 0};          // actuator torque after clamping (unit: N m)
   bool torque_saturated = false; // clamped to max_torque
   bool in_contact = false;       // pushed by a contact during the timestep ending here
+  // The actuator was disabled (`enabled: false`, a script's disable) during the timestep
+  // that follows: it applies nothing, its target waits (docs/guidance.md, "Scripts").
+  bool translation_off = false, rotation_off = false;
 };
 
 // The surface of a body whose shape changes (deformable bodies), this frame, in the body

@@ -129,7 +129,7 @@ TEST(SnapshotCodec, ContactAndSampleLayout) {
   EXPECT_EQ(Dump(back), Dump(s));
   // An unknown flag, a contact of a body with itself, samples out of time order: refused.
   std::string bad = b;
-  bad[sample + 68] = '\x23';
+  bad[sample + 68] = '\x83';  // bit 7: unknown (bits 5 and 6 are the disabled actuators)
   Status st = DecodeSnapshot(bad, 3, &back);
   EXPECT_EQ(st.message(), "a guidance sample has unknown flags");
   s.contacts[0].body_b = 2;
