@@ -33,3 +33,7 @@ add_executable(bench_shots bench_shots.cpp)
 target_compile_definitions(bench_shots PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bench_shots PRIVATE benchmark::benchmark guidesim_render guidesim_sim
   guidesim_scene guidesim_warnings)
+
+add_executable(bench_sync bench_sync.cpp)
+target_link_libraries(bench_sync PRIVATE benchmark::benchmark guidesim_sim guidesim_warnings)
+target_include_directories(bench_sync PRIVATE ${PROJECT_SOURCE_DIR}/tests)
