@@ -74,7 +74,8 @@ void World::ApplySyncGroups() {
       if (held == u) continue;
       u = held;
       if (translation) {
-        EvaluateTranslationTarget(i, GuidedPosition(i));
+        // The guided point and the path are those of this timestep's Target: path_dist stands.
+        EvaluateTranslationTarget(i, GuidedPosition(i), /*nearest=*/false);
       } else {
         EvaluateRotationTarget(i);
       }

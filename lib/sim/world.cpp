@@ -428,12 +428,13 @@ void World::EvaluateRotationTarget(size_t i) {
 }
 
 // The translation target's point at its parameter target_u, the guided point x's distance
-// to the path, and settling.
-void World::EvaluateTranslationTarget(size_t i, const Vec3& x) {
+// to the path (unless `nearest` is false: the path and x are the ones it was found for), and
+// settling.
+void World::EvaluateTranslationTarget(size_t i, const Vec3& x, bool nearest) {
   GuidanceState& g = state_.guidance[i];
   const CardinalSpline& path = *CurrentPath(i);
   g.target = path.Eval(g.target_u);
-  path.Nearest(x, &g.path_dist);
+  if (nearest) path.Nearest(x, &g.path_dist);
   g.translation_settled = touching_[i] && !path.loop() && g.target_u >= path.MaxParam() &&
                           (g.target - x).norm() < kSettledFraction * g.basic_distance;
 }

@@ -226,7 +226,7 @@ class World {
   // Synchronisation (docs/guidance.md): the sync groups' limit on the targets of this
   // timestep, and the scripts' events and actions at the timestep boundary.
   void ApplySyncGroups();
-  void EvaluateTranslationTarget(size_t i, const Vec3& x);
+  void EvaluateTranslationTarget(size_t i, const Vec3& x, bool nearest = true);
   void EvaluateRotationTarget(size_t i);
   void RunScripts();
   bool EventHolds(size_t script, const ScriptTransition& t, int slot) const;

@@ -25,14 +25,19 @@
 #include "app/diff.h"
 #include "io/png.h"
 #include "png_forge.h"
+#include "child_process.h"
 #include "run_guidesim.h"
 
 namespace guidesim {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Child;
 using test::CmdResult;
 using test::Guidesim;
+using test::HasEntryContaining;
+using test::Spawn;
+using test::WaitFor;
 using test::kBinary;
 using test::RunIn;
 using test::Scratch;
@@ -41,64 +46,6 @@ using test::Slurp;
 const std::string kData = std::string(GUIDESIM_SOURCE_DIR) + "/tests/app/data/";
 
 std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-// A guidesim process in the background (stdout and stderr into files of `dir`).
-struct Child {
-  pid_t pid = -1;
-  fs::path out, err;
-  // Waits for it; its exit status, or -1.
-  int Wait() {
-    int raw = 0;
-    if (pid <= 0 || ::waitpid(pid, &raw, 0) != pid) return -1;
-    pid = -1;
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  }
-  ~Child() {
-    if (pid > 0) {
-      ::kill(pid, SIGKILL);
-      Wait();
-    }
-  }
-};
-
-void Spawn(Child* c, const fs::path& dir, const std::vector<std::string>& args) {
-  c->out = dir / "child.out";
-  c->err = dir / "child.err";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(c->out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(c->err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int in = ::open("/dev/null", O_RDONLY);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::dup2(in, 0);
-    std::vector<std::string> all = {kBinary};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(kBinary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  c->pid = pid;
-}
-
-// Polls `ready` every 10 ms for up to 30 s.
-bool WaitFor(const std::function<bool()>& ready) {
-  for (int i = 0; i < 3000; ++i) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-bool HasEntryContaining(const fs::path& dir, const std::string& part) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().filename().string().find(part) != std::string::npos) return true;
-  }
-  return false;
-}
 
 std::vector<std::string> Entries(const fs::path& dir) {
   std::vector<std::string> names;

@@ -20,14 +20,19 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
 #include "run_guidesim.h"
 
 namespace guidesim {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Child;
 using test::CmdResult;
 using test::Guidesim;
+using test::HasEntryContaining;
+using test::Spawn;
+using test::WaitFor;
 using test::kBinary;
 using test::ShellQuote;
 using test::Slurp;
@@ -180,59 +185,6 @@ bodies:
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(Slurp(events), std::string(kHeader) + "\n");
   EXPECT_EQ(r.err.find("script"), std::string::npos) << r.err;
-}
-
-// A guidesim process in the background, its output into files of `dir`.
-struct Child {
-  pid_t pid = -1;
-  int Wait() {
-    int raw = 0;
-    if (pid <= 0 || ::waitpid(pid, &raw, 0) != pid) return -1;
-    pid = -1;
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  }
-  ~Child() {
-    if (pid > 0) {
-      ::kill(pid, SIGKILL);
-      Wait();
-    }
-  }
-};
-
-void Spawn(Child* c, const fs::path& dir, std::vector<std::string> args) {
-  const std::string out = (dir / "child.out").string(), err = (dir / "child.err").string();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int in = ::open("/dev/null", O_RDONLY);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::dup2(in, 0);
-    args.insert(args.begin(), kBinary);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(kBinary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  c->pid = pid;
-}
-
-bool WaitFor(const std::function<bool()>& ready) {
-  for (int i = 0; i < 3000; ++i) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-bool HasEntryContaining(const fs::path& dir, const std::string& part) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().filename().string().find(part) != std::string::npos) return true;
-  }
-  return false;
 }
 
 // Ctrl-C: the events file is written at the end of a run only; an interrupted run leaves
