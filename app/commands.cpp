@@ -397,6 +397,11 @@ int RunRender(const RenderArgs& args) {
     std::cerr << "guidesim render: error: --chunk and --compare cannot be combined\n";
     return kExitUsage;
   }
+  if (args.verbose && !args.compare.empty()) {
+    std::cerr << "guidesim render: error: -v cannot go with --compare (its two simulations "
+                 "would interleave their transitions): use simulate -v\n";
+    return kExitUsage;
+  }
   RenderShotOptions o;
   o.render = RenderOptions::FromModel(m);
   if (args.width) o.render.width = *args.width;
@@ -422,6 +427,16 @@ int RunRender(const RenderArgs& args) {
   o.cache = args.cache;
   if (!args.cache.empty()) o.build_id = BuildId();
   o.progress = !args.quiet && Progress::StderrIsTerminal();
+  if (args.verbose) {
+    if (!m.scripts.empty() && !args.cache.empty()) {
+      std::fprintf(stderr, "guidesim render: -v: the frames the cache holds come with no script "
+                           "transitions (simulate -v prints them); only frames simulated past "
+                           "the cache's end give theirs\n");
+    }
+    o.on_transition = [](const std::string& line) {
+      std::fprintf(stderr, "guidesim render: %s\n", line.c_str());
+    };
+  }
   StepProfile profile;
   o.profile = args.profile ? &profile : nullptr;
   std::optional<StopSignals> stop_signals(std::in_place);  // Ctrl-C, SIGTERM

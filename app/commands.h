@@ -44,6 +44,7 @@ struct RenderArgs {
   std::optional<int> width, height, samples;
   std::optional<std::string> overlay;  // "paths,targets,..." or "none"; default: the scene's
   bool quiet = false;            // no progress bar
+  bool verbose = false;          // -v: every script transition of the simulated frames on stderr
   int encode_threads = 1;        // PNG encoding threads beside rendering; 0: inline
   std::string video;             // also pipe the frames into ffmpeg: .mp4, .webm or .gif
   bool no_frames = false;        // with --video: no PNG files

@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
                          "contacts; or none (default: the scene's render.overlay)");
   render_cmd->add_flag("-q,--quiet", render.quiet,
                        "No progress bar (it is drawn only on a terminal)");
+  render_cmd->add_flag("-v,--verbose", render.verbose,
+                       "Print every script transition of the simulated frames on stderr as it "
+                       "fires (frames read from a cache have none)");
   render_cmd->add_option("--encode-threads", render.encode_threads,
                          "Threads that encode and write PNGs while the next frame renders "
                          "(0: none, encode in turn; the bytes are the same either way)")

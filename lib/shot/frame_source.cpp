@@ -87,7 +87,12 @@ Status FrameSource::Run(std::int64_t last,
   if (!sampler_ || cached_ > last) return OkStatus();
   world_->SetProfile(profile_);
   sampler_->SetProfile(profile_);
-  if (!sampler_->Run(last, on_frame)) {
+  auto log = [&]() {
+    for (const ScriptLogEntry& e : world_->script_log()) log_(world_->DescribeTransition(e));
+    return true;
+  };
+  if (log_ && world_->state().step == 0) log();  // the scripts' start
+  if (!sampler_->Run(last, on_frame, log_ ? std::function<bool()>(log) : nullptr)) {
     if (world_->failed()) return Status::Error(world_->failure());
     *stopped = true;
   }

@@ -44,6 +44,10 @@ class FrameSource {
     if (sampler_) sampler_->SetMakeMeshes(make);
   }
 
+  // Called with each script transition of the simulated frames as it fires
+  // (World::DescribeTransition; render -v). A cache holds none: its frames give nothing.
+  void SetTransitionLog(std::function<void(const std::string&)> log) { log_ = std::move(log); }
+
   // Calls on_frame for frames 0..last in order. *stopped: on_frame returned false.
   Status Run(std::int64_t last, const std::function<bool(const FrameSnapshot&)>& on_frame,
              bool* stopped);
@@ -58,6 +62,7 @@ class FrameSource {
   std::int64_t cached_ = 0;  // frames 0..cached_-1 come from the cache
   std::optional<World> world_;
   std::optional<FrameSampler> sampler_;
+  std::function<void(const std::string&)> log_;
 };
 
 struct ShotFramesOptions {

@@ -118,6 +118,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   } else {
     source.StartSimulation();
   }
+  if (o.on_transition) source.SetTransitionLog(o.on_transition);
 
   const bool frames_to_folder = !o.no_frames;
   if (o.chunk && !o.video.empty()) {

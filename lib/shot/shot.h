@@ -78,6 +78,9 @@ struct RenderShotOptions {
   bool progress = false;         // a progress bar on stderr
   StepProfile* profile = nullptr;  // per-phase times (render --profile)
   std::function<int()> stop;     // polled after each frame: a signal's number stops the shot
+  // Called with each script transition of the simulated frames as it fires (render -v;
+  // FrameSource::SetTransitionLog). Frames read from a cache give none.
+  std::function<void(const std::string&)> on_transition;
 };
 
 ShotResult RenderShot(const Model& model, const RenderShotOptions& options);

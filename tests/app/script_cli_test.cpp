@@ -187,6 +187,46 @@ bodies:
   EXPECT_EQ(r.err.find("script"), std::string::npos) << r.err;
 }
 
+// The lines a command prints for the script transitions ("guidesim CMD: t = ..."), without
+// the command's prefix.
+std::vector<std::string> TransitionLines(const std::string& err, const std::string& command) {
+  std::vector<std::string> lines;
+  const std::string prefix = "guidesim " + command + ": ";
+  for (const std::string& l : Lines(err)) {
+    if (l.rfind(prefix + "t = ", 0) == 0) lines.push_back(l.substr(prefix.size()));
+  }
+  return lines;
+}
+
+// render -v prints the transitions of the frames it simulates, as simulate -v does; from a
+// cache it says the cached frames give none; with --compare it is a usage error.
+TEST_F(ScriptCli, RenderVerbosePrintsTheSimulationsTransitions) {
+  const CmdResult sim = Guidesim("simulate " + ShellQuote(kRelay) + " -q -v");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const std::vector<std::string> expected = TransitionLines(sim.err, "simulate");
+  ASSERT_EQ(expected.size(), 4u) << sim.err;
+  const std::string small = " --width 32 --height 18 --samples 1 -q -v -o ";
+  const CmdResult render = Guidesim("render " + ShellQuote(kRelay) + small +
+                                    ShellQuote((dir_ / "frames").string()));
+  ASSERT_EQ(render.status, 0) << render.err;
+  EXPECT_EQ(TransitionLines(render.err, "render"), expected) << render.err;
+  // From a whole cache: no transitions, and a line that says why.
+  const std::string cache = (dir_ / "relay.gsc").string();
+  ASSERT_EQ(Guidesim("simulate " + ShellQuote(kRelay) + " -q --cache " + ShellQuote(cache)).status, 0);
+  const CmdResult cached = Guidesim("render " + ShellQuote(kRelay) + small +
+                                    ShellQuote((dir_ / "cached").string()) + " --cache " +
+                                    ShellQuote(cache));
+  ASSERT_EQ(cached.status, 0) << cached.err;
+  EXPECT_TRUE(TransitionLines(cached.err, "render").empty()) << cached.err;
+  EXPECT_NE(cached.err.find("come with no script transitions (simulate -v prints them)"),
+            std::string::npos)
+      << cached.err;
+  const CmdResult compare = Guidesim("render " + ShellQuote(kRelay) + small +
+                                     ShellQuote((dir_ / "cmp").string()) + " --compare timed");
+  EXPECT_EQ(compare.status, 2) << compare.err;
+  EXPECT_NE(compare.err.find("-v cannot go with --compare"), std::string::npos) << compare.err;
+}
+
 // Ctrl-C: the events file is written at the end of a run only; an interrupted run leaves
 // neither it nor its temporary file (as --csv).
 TEST_F(ScriptCli, AnInterruptedRunLeavesNoEventsFile) {
