@@ -2347,18 +2347,19 @@ void SceneReader::CheckScriptGraph(const Script& s,
                                    const std::vector<std::string>& state_prefixes) {
   const size_t n = s.states.size();
   const size_t initial = static_cast<size_t>(s.initial);
-  // Reachable from the initial state, over every transition.
+  // Reachable from the initial state, over every transition: a depth-first walk whose frontier
+  // holds the states reached and not yet followed.
   std::vector<bool> reached(n, false);
-  std::vector<size_t> todo{initial};
+  std::vector<size_t> frontier{initial};
   reached[initial] = true;
-  while (!todo.empty()) {
-    const size_t i = todo.back();
-    todo.pop_back();
+  while (!frontier.empty()) {
+    const size_t i = frontier.back();
+    frontier.pop_back();
     for (const ScriptTransition& t : s.states[i].transitions) {
       const size_t to = static_cast<size_t>(t.to);
       if (!reached[to]) {
         reached[to] = true;
-        todo.push_back(to);
+        frontier.push_back(to);
       }
     }
   }
