@@ -167,8 +167,12 @@ bool World::EventHolds(size_t script, const ScriptTransition& t, int slot) const
     }
     case ScriptEvent::Kind::kTime:
       return state_.time >= e.seconds - slack;
-    case ScriptEvent::Kind::kAfter:
-      return state_.time - state_.script_entered[script] >= e.seconds - slack;
+    case ScriptEvent::Kind::kAfter: {
+      // Never in the timestep the state was entered (time and entry are the same number
+      // then), however small the delay: the slack must not make a tiny delay fire at once.
+      const double elapsed = state_.time - state_.script_entered[script];
+      return elapsed > 0 && elapsed >= e.seconds - slack;
+    }
     case ScriptEvent::Kind::kPathDist: {
       const double since = state_.above_since[static_cast<size_t>(slot)];
       return since >= 0 && state_.time - since >= e.seconds - slack;
@@ -206,8 +210,8 @@ std::string DescribeEvent(const Model& m, const ScriptEvent& e) {
 // Each script in file order: the first transition of its state whose event holds enters the
 // state it leads to (its actions, in order), whose transitions are tried at once, and so on.
 // The reader refuses cycles of transitions without an `after` delay, and an `after` cannot
-// hold in the timestep its state is entered, so a chain visits each state at most once; the
-// bound is only a guard.
+// hold in the timestep its state is entered (EventHolds), so a chain enters each state at most
+// once; the bound is only a guard.
 void World::RunScripts() {
   const Model& m = compiled_.model;
   if (m.scripts.empty()) return;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -136,6 +137,59 @@ TEST(Script, TimeFiresInTheStepEndingAtItAndAfterExactlyThatLongAfterTheEntry) {
   EXPECT_EQ(w.state().script_state[0], 2);
   EXPECT_EQ(w.state().script_state[1], 2);
   EXPECT_EQ(w.state().script_entered[0], 1.3);
+}
+
+// An `after` never holds in the timestep its state was entered, however small its delay:
+// not at the times' slack (1e-9 timesteps, at which `elapsed >= delay - slack` holds with
+// nothing elapsed) nor just past it. Each script's state a is entered at t = 0 and its
+// `after` fires in the first step; `time: 0` leads back to a at once, whose `after` then
+// waits for the next step (with a delay firing at once, the chain would go round again).
+std::string TinyAfterScene(double timestep, double delay_at, double delay_past) {
+  char text[1024];
+  std::snprintf(text, sizeof text, R"(guidesim: 1
+duration: 0.1
+timestep: %.17g
+gravity: [0, 0, 0]
+bodies:
+  - name: ball
+    shape: {sphere: {radius: 0.1}}
+    position: [0, 1, 0]
+scripts:
+  - name: at
+    states:
+      - name: a
+        transitions: [{when: {after: %.17g}, to: b}]
+      - name: b
+        transitions: [{when: {time: 0}, to: a}]
+  - name: past
+    states:
+      - name: a
+        transitions: [{when: {after: %.17g}, to: b}]
+      - name: b
+        transitions: [{when: {time: 0}, to: a}]
+)",
+                timestep, delay_at, delay_past);
+  return text;
+}
+
+TEST(Script, ATinyAfterDelayDoesNotFireInTheTimestepItsStateIsEntered) {
+  const double dt = 0.02;
+  const double slack = 1e-9 * dt;
+  const Model m = LoadModel(TinyAfterScene(dt, slack, std::nextafter(slack, 1.0)));
+  World w(m);
+  std::vector<Fired> log = StartLog(w);
+  EXPECT_TRUE(Transitions(log, 0).empty()) << "the delay of 1e-9 timesteps fired at t = 0";
+  EXPECT_TRUE(Transitions(log, 1).empty()) << "the delay just past it fired at t = 0";
+  Advance(w, 2, &log);
+  for (int s : {0, 1}) {
+    const std::vector<Fired> t = Transitions(log, s);
+    // Each step: a -> b (after), then b -> a (time 0) in the same chain; a's after waits.
+    ASSERT_EQ(t.size(), 4u) << "script " << s;
+    for (size_t k = 0; k < t.size(); ++k) {
+      EXPECT_EQ(t[k].step, static_cast<std::int64_t>(1 + k / 2)) << s << ": " << Text(m, t[k]);
+      EXPECT_EQ(Text(m, t[k]).substr(0, 4), k % 2 == 0 ? "a->b" : "b->a") << Text(m, t[k]);
+    }
+  }
 }
 
 // ---- 2. a chain in one step --------------------------------------------------------------
