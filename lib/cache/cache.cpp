@@ -250,6 +250,28 @@ bool LooksLikeCacheStart(std::string_view b) {
   return true;
 }
 
+// Where the zeros that end the file begin, searched back from its end to `from`: `size` when
+// its last byte is not zero, `from` when every byte from there on is.
+Status ZerosToEnd(int fd, const std::string& path, std::uint64_t from, std::uint64_t size,
+                  std::uint64_t* start) {
+  std::string buf;
+  for (*start = size; *start > from;) {
+    const std::size_t n =
+        static_cast<std::size_t>(std::min<std::uint64_t>(kChunkBytes, *start - from));
+    buf.resize(n);
+    const long long got = PRead(fd, *start - n, buf.data(), n);
+    if (got < 0) return Status::Error("cannot read cache '" + path + "': " + std::strerror(errno));
+    if (got != static_cast<long long>(n)) {
+      return Status::Error("cache '" + path +
+                           "' changed while being read (it became shorter): open it again");
+    }
+    const auto last = std::find_if(buf.rbegin(), buf.rend(), [](char c) { return c != 0; });
+    *start -= static_cast<std::uint64_t>(last - buf.rbegin());
+    if (last != buf.rend()) break;
+  }
+  return OkStatus();
+}
+
 void SyncParentFolder(const std::string& path) {
   std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (parent.empty()) parent = ".";
@@ -414,28 +436,33 @@ Status CacheReader::Scan() {
     if (Status st = read_exact(off, hb, hn); !st.ok()) return st;
     const std::string_view head(hb, hn);
     const std::size_t mn = std::min<std::size_t>(hn, 4);
+    // Damage from which zeros run to the end of the file is a crash's torn tail (ZeroedTail).
+    bool zeroed = false;
+    auto zeroed_from = [&](std::uint64_t end, const KnownBytes& known) {
+      return ZeroedTail(off, end, size, known, &zeroed);
+    };
     if (head.substr(0, mn) != std::string_view(kRecordMagic, mn)) {
-      // Zeros to the end of the file: blocks allocated but never written (a crash).
-      bool zeros = true;
-      std::string buf(static_cast<std::size_t>(std::min<std::uint64_t>(kChunkBytes, rem)), '\0');
-      for (std::uint64_t o = off; zeros && o < size; o += buf.size()) {
-        const std::size_t n =
-            static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), size - o));
-        if (Status st = read_exact(o, buf.data(), n); !st.ok()) return st;
-        zeros = std::all_of(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n),
-                            [](char c) { return c == 0; });
+      if (Status st = zeroed_from(off + mn, {off, head.substr(0, mn), {kRecordMagic, mn}});
+          !st.ok()) {
+        return st;
       }
-      if (!zeros) return corrupt("no record marker");
-      torn_ = std::to_string(rem) + " zero bytes follow the last record at byte " +
-              std::to_string(off) + " (a write interrupted by a crash)";
-      break;
+      if (zeroed) break;
+      return corrupt("no record marker");
     }
     if (hn < kRecordHeaderBytes) {
       torn_ = where + " is cut short inside its record header";
       break;
     }
     const ParsedRecordHeader h = ParseRecordHeader(head);
-    if (!h.crc_ok) return corrupt("record header checksum mismatch");
+    if (!h.crc_ok) {
+      const std::string crc = Trailer(h.crc_start);  // of bytes 4..15, stored at 16..19
+      if (Status st = zeroed_from(off + kRecordHeaderBytes, {off + 16, head.substr(16, 4), crc});
+          !st.ok()) {
+        return st;
+      }
+      if (zeroed) break;
+      return corrupt("record header checksum mismatch");
+    }
     if (h.type != kFrameRecord && h.type != kCheckpointRecord && h.type != kEndRecord) {
       return corrupt("unknown record type " + std::to_string(h.type));
     }
@@ -481,7 +508,15 @@ Status CacheReader::Scan() {
     if (Status st = read_exact(off + kRecordHeaderBytes + h.length, tb, 4); !st.ok()) return st;
     std::uint32_t want = 0;
     (void)ByteReader(std::string_view(tb, 4)).U32(&want);
-    if (want != crc) return corrupt(what + ": checksum mismatch");
+    if (want != crc) {
+      const std::string computed = Trailer(crc);
+      const std::uint64_t trailer_at = off + kRecordHeaderBytes + h.length;
+      if (Status st = zeroed_from(off + extent, {trailer_at, {tb, 4}, computed}); !st.ok()) {
+        return st;
+      }
+      if (zeroed) break;
+      return corrupt(what + ": checksum mismatch");
+    }
 
     ByteReader p(payload);
     const std::int64_t have = frames();
@@ -528,6 +563,26 @@ Status CacheReader::Scan() {
     scan_offset_ = off + extent;
     ++records_;
   }
+  return OkStatus();
+}
+
+Status CacheReader::ZeroedTail(std::uint64_t off, std::uint64_t end, std::uint64_t size,
+                               const KnownBytes& known, bool* zeroed) {
+  *zeroed = false;
+  std::uint64_t zeros = 0;  // where the zeros that end the file begin, searched back to off
+  if (Status st = ZerosToEnd(fd_, path_, off, size, &zeros); !st.ok()) return st;
+  if (zeros >= end) return OkStatus();  // the damage is not (only) zeros
+  // The bytes of `known` before the zeros were written: they must be right.
+  const std::size_t n = static_cast<std::size_t>(
+      std::min<std::uint64_t>(zeros - std::min(zeros, known.at), known.found.size()));
+  if (known.found.substr(0, n) != known.want.substr(0, n)) return OkStatus();
+  const std::string count = std::to_string(size - zeros) + " zero bytes";
+  torn_ = zeros == off ? count + " follow the last record at byte " + std::to_string(off)
+                       : "record " + std::to_string(records_) + " at byte " + std::to_string(off) +
+                             " is zeroed from byte " + std::to_string(zeros) + " on: " + count +
+                             " to the end of the file";
+  torn_ += " (a write interrupted by a crash)";
+  *zeroed = true;
   return OkStatus();
 }
 

@@ -118,8 +118,9 @@ class CacheReader {
   // Opens `path`, checks its header against `expected` and scans every record: checksums,
   // order (frames 0, 1, 2, ...; checkpoints after the frames they follow; the end record
   // last), and every frame's content; builds the index. A torn last record (an interrupted
-  // or running simulate) ends the valid prefix: Open succeeds, complete() is false and
-  // note() says so. A damaged record followed by more data is an error.
+  // or running simulate: cut short, or zeros from inside it to the end of the file) ends the
+  // valid prefix: Open succeeds, complete() is false and note() says so. A damaged record
+  // followed by more data is an error.
   static Status Open(const std::string& path, const CacheIdentity& expected, CacheReader* out);
   // The same, for tools and tests: no identity check (identity() tells what it was made from).
   static Status Inspect(const std::string& path, CacheReader* out);
@@ -159,9 +160,20 @@ class CacheReader {
     Span span;
     std::uint64_t end = 0;  // offset just past the record
   };
+  // Bytes a record must hold at file offset `at` (its marker, or a checksum of what precedes
+  // it), and the bytes found there.
+  struct KnownBytes {
+    std::uint64_t at = 0;
+    std::string_view found, want;
+  };
   static Status OpenImpl(const std::string& path, const CacheIdentity* expected, bool for_writing,
                          CacheReader* out);
   Status Scan();
+  // Whether the damaged record at `off` (ending at `end`; the file has `size` bytes) is a
+  // write interrupted by a crash: zeros from inside it to the end of the file, and the bytes
+  // of `known` written before them right. Sets torn_ if so.
+  Status ZeroedTail(std::uint64_t off, std::uint64_t end, std::uint64_t size,
+                    const KnownBytes& known, bool* zeroed);
   Status ReadPayload(const Span& span, std::uint32_t type, std::string* payload) const;
   UniqueFd fd_;
   std::string path_;

@@ -354,6 +354,75 @@ TEST_F(CacheTest, ZerosAtTheEndAreATornTailDamageBeforeDataIsNot) {
                               ": data after the end record: simulate it again");
 }
 
+// The same zeros from inside a record to the end of the file (its marker, its record header,
+// its header's checksum, its payload, its trailer): a torn tail too, the records before it
+// usable. Zeros that stop before the end, or a damaged byte before the zeros, are corruption.
+TEST_F(CacheTest, ZerosFromInsideARecordToTheEndAreATornTail) {
+  const CacheIdentity id = MakeIdentity(3, 2);
+  const std::string good = WriteWholeCache(Path(), id);
+  const auto recs = Records(good);
+  ASSERT_EQ(recs.size(), 6u);  // header, frames 0 and 1, checkpoint, frame 2, end
+  const std::string p = Path("zeros.gsc");
+  const std::string c = "cache '" + p + "'";
+  auto zeroed = [&](std::size_t from) {
+    return good.substr(0, from) + std::string(good.size() - from, '\0');
+  };
+  for (const std::size_t k : {2u, 5u}) {  // frame 1, the end record
+    const auto [rec, len] = recs[k];
+    const std::size_t trailer = rec + len - 4;
+    for (const std::size_t at : {rec + 1, rec + 6, rec + 18, rec + 30, trailer, trailer + 3}) {
+      if (at >= rec + len) continue;  // the end record has 8 bytes of payload
+      WriteAll(p, zeroed(at));
+      CacheReader r;
+      const Status st = CacheReader::Open(p, id, &r);
+      ASSERT_TRUE(st.ok()) << "record " << k << " zeroed from byte " << at << ": " << st.message();
+      EXPECT_FALSE(r.complete());
+      EXPECT_EQ(r.frames(), k == 2 ? 1 : 3) << at;
+      std::size_t zeros = at;  // where the zeros begin: some of the record's bytes are zeros
+      while (zeros > rec && good[zeros - 1] == 0) --zeros;
+      EXPECT_EQ(r.note(), c + " is incomplete: record " + std::to_string(k) + " at byte " +
+                              std::to_string(rec) + " is zeroed from byte " +
+                              std::to_string(zeros) + " on: " +
+                              std::to_string(good.size() - zeros) +
+                              " zero bytes to the end of the file (a write interrupted by a "
+                              "crash); frames 0.." + (k == 2 ? "0" : "2") +
+                              " of 3 are usable (an interrupted simulate: --resume completes it)");
+      for (std::int64_t f = 0; f < r.frames(); ++f) {
+        FrameSnapshot s;
+        ASSERT_TRUE(r.ReadFrame(f, &s).ok());
+        EXPECT_EQ(Dump(s), Dump(MakeSnapshot(f, 2)));
+      }
+    }
+  }
+  const std::size_t rec = recs[2].first, trailer = rec + recs[2].second - 4;
+  auto refused = [&](const std::string& bytes, const std::string& what) {
+    WriteAll(p, bytes);
+    CacheReader r;
+    const Status st = CacheReader::Open(p, id, &r);
+    ASSERT_FALSE(st.ok());
+    EXPECT_EQ(st.message(), c + " is corrupted: record 2 at byte " + std::to_string(rec) + ": " +
+                                what + ": simulate it again");
+  };
+  // Zeros that do not reach the end of the file.
+  std::string bad = good;
+  std::fill(bad.begin() + static_cast<std::ptrdiff_t>(rec + 30), bad.end(), '\0');
+  bad.back() = 'x';  // one byte of data at the end
+  refused(bad, "a frame record: checksum mismatch");
+  bad = good;
+  std::fill_n(bad.begin() + static_cast<std::ptrdiff_t>(rec + 1), 3, '\0');
+  refused(bad, "no record marker");
+  // A byte written before the zeros that is not what it must be: a marker, a checksum.
+  bad = zeroed(rec + 2);
+  bad[rec + 1] = 'X';
+  refused(bad, "no record marker");
+  bad = zeroed(rec + 18);
+  bad[rec + 16] ^= 1;
+  refused(bad, "record header checksum mismatch");
+  bad = zeroed(trailer + 2);
+  bad[trailer] ^= 1;
+  refused(bad, "a frame record: checksum mismatch");
+}
+
 // simulate --resume: the interrupted file is cut after its last checkpoint, and the writer
 // continued from there ends with the same bytes as an uninterrupted run.
 TEST_F(CacheTest, ResumeEndsWithTheBytesOfAnUninterruptedRun) {
