@@ -4,5 +4,5 @@ target_link_libraries(guidesim_app PUBLIC guidesim_shot guidesim_render guidesim
   guidesim_gltf guidesim_report
   PRIVATE nlohmann_json::nlohmann_json guidesim_warnings)
 
-add_executable(guidesim main.cpp)
+add_executable(guidesim main.cpp option_checks.cpp)
 target_link_libraries(guidesim PRIVATE guidesim_app CLI11::CLI11 guidesim_warnings)

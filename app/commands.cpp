@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cache/cache.h"
 #include "core/atomic_file.h"
 #include "core/regular_file.h"
 #include "core/progress.h"
@@ -278,9 +279,9 @@ int RunSimulate(const SimulateArgs& args) {
                  "bytes of an uninterrupted run)\n";
     return kExitUsage;
   }
-  if (args.checkpoint_every < 0) {
-    std::cerr << "guidesim simulate: error: --checkpoint-every: expected 0 (none) or a number "
-                 "of frames, got " << args.checkpoint_every << "\n";
+  if (args.checkpoint_every < 0 || args.checkpoint_every > kMaxCacheFrames) {
+    std::cerr << "guidesim simulate: error: --checkpoint-every: expected a whole number from 0 "
+                 "to " << kMaxCacheFrames << ", got " << args.checkpoint_every << "\n";
     return kExitUsage;
   }
   const std::optional<Model> model = LoadOrReport(args.scene, args.assets);

@@ -19,6 +19,8 @@
 
 #include "app/commands.h"
 #include "app/diff.h"
+#include "app/option_checks.h"
+#include "cache/cache.h"
 #include "guidesim/version.h"
 
 namespace {
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   CLI::Option* checkpoint_every =
       sim_cmd->add_option("--checkpoint-every", sim.checkpoint_every,
                           "Frames between the cache's checkpoints (0: none)")
+          ->check(WholeNumberIn(0, kMaxCacheFrames))
           ->capture_default_str();
   sim_cmd->add_flag("--resume", sim.resume,
                     "With --cache: continue an interrupted cache from its last checkpoint");

@@ -148,11 +148,32 @@ TEST(CacheCli, UsageMistakes) {
   r = Guidesim("simulate " + ShellQuote(kBird) + " -q --resume --cache x.gsc --checkpoint-every 5");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--checkpoint-every cannot go with --resume"), std::string::npos) << r.err;
-  r = Guidesim("simulate " + ShellQuote(kBird) + " -q --cache x.gsc --checkpoint-every -1");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--checkpoint-every: expected 0 (none) or a number of frames, got -1"),
-            std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists("x.gsc"));
+}
+
+// --checkpoint-every takes 0 (none) to the cache's 1,000,000 frames: past either end, or not a
+// whole number, a usage error naming the option and the range, before anything is written.
+TEST(CacheCli, CheckpointEveryOutsideItsRangeIsAUsageError) {
+  const fs::path d = Dir("checkpoint_every");
+  const std::string cache = (d / "small.gsc").string();
+  const std::string small = std::string(GUIDESIM_SOURCE_DIR) + "/tests/app/data/small.yaml";
+  for (const std::string bad : {"1000001", "-1", "2.5", "99999999999", "x"}) {
+    const CmdResult r = Guidesim("simulate " + ShellQuote(small) + " -q --cache " +
+                                 ShellQuote(cache) + " --checkpoint-every " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_EQ(r.err.find("--checkpoint-every: expected a whole number from 0 to 1000000, got '" +
+                         bad + "'\n"),
+              0u)
+        << r.err;
+    EXPECT_FALSE(fs::exists(cache)) << bad;
+  }
+  for (const std::string good : {"1000000", "0"}) {
+    const CmdResult r = Guidesim("simulate " + ShellQuote(small) + " -q --cache " +
+                                 ShellQuote(cache) + " --checkpoint-every " + good);
+    EXPECT_EQ(r.status, 0) << good << ": " << r.err;
+    EXPECT_TRUE(fs::exists(cache)) << good;
+    fs::remove(cache);
+  }
 }
 
 TEST(CacheCli, ProfilePrintsEveryPhase) {

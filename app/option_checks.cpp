@@ -1,0 +1,35 @@
+#include "app/option_checks.h"
+
+#include <charconv>
+#include <string>
+#include <string_view>
+
+namespace guidesim {
+namespace {
+
+// The whole of `text` as a T; a leading '+' is allowed. False when it is not one, or is past
+// what a T holds.
+template <typename T>
+bool ParseAll(const std::string& text, T* out) {
+  std::string_view s(text);
+  if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::string Got(const std::string& input) { return ", got '" + input + "'"; }
+
+}  // namespace
+
+CLI::Validator WholeNumberIn(long long lo, long long hi) {
+  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& input) {
+        long long v = 0;
+        if (ParseAll(input, &v) && v >= lo && v <= hi) return std::string();
+        return "expected a whole number from " + range + Got(input);
+      },
+      "whole number, " + range);
+}
+
+}  // namespace guidesim

@@ -1,0 +1,12 @@
+#pragma once
+// Checks of the numeric command-line options (CLI11 validators). A value that is not what the
+// option takes is a usage error whose message says what it takes, the range printed as a
+// person writes it: "--checkpoint-every: expected a whole number from 0 to 1000000, got '2.5'".
+#include <CLI/CLI.hpp>
+
+namespace guidesim {
+
+// A whole number (decimal digits, an optional sign) from lo to hi.
+CLI::Validator WholeNumberIn(long long lo, long long hi);
+
+}  // namespace guidesim
