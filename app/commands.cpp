@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <climits>
 #include <csignal>
 #include <cstring>
 #include <map>
@@ -70,25 +71,30 @@ std::string Vec(const Vec3& v) { return "[" + Num(v.x()) + ", " + Num(v.y()) + "
 bool ParseFrameRange(const std::string& text, int count, int* first, int* last,
                      std::string* error) {
   const size_t colon = text.find(':');
-  auto parse = [](std::string_view s, int* out) {
+  // A whole number; one past the range of a long long is kept as its limit (outside any shot).
+  auto parse = [](std::string_view s, long long* out) {
     const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
-    return r.ec == std::errc() && r.ptr == s.data() + s.size() && !s.empty();
+    if (r.ec == std::errc::result_out_of_range) *out = s[0] == '-' ? LLONG_MIN : LLONG_MAX;
+    return r.ec != std::errc::invalid_argument && r.ptr == s.data() + s.size() && !s.empty();
   };
+  long long a_value = 0, b_value = count - 1;
   const std::string_view all(text);
   const std::string_view a = colon == std::string::npos ? all : all.substr(0, colon);
   const std::string_view b = colon == std::string::npos ? all : all.substr(colon + 1);
   bool ok = !a.empty() || !b.empty();  // not "" or ":" alone
-  if (ok) ok = a.empty() ? (*first = 0, true) : parse(a, first);
-  if (ok) ok = b.empty() ? (*last = count - 1, true) : parse(b, last);
+  if (ok && !a.empty()) ok = parse(a, &a_value);
+  if (ok && !b.empty()) ok = parse(b, &b_value);
   if (!ok) {
     *error = "--frames: expected A:B, A, A: or :B with whole numbers, got '" + text + "'";
     return false;
   }
-  if (*first < 0 || *first > *last || *last >= count) {
+  if (a_value < 0 || a_value > b_value || b_value >= count) {
     *error = "--frames: " + text + " is outside the scene's frames 0:" + std::to_string(count - 1) +
              " (A <= B required)";
     return false;
   }
+  *first = static_cast<int>(a_value);
+  *last = static_cast<int>(b_value);
   return true;
 }
 

@@ -91,11 +91,11 @@ int main(int argc, char** argv) {
                          ":B (0 to B); the simulation still starts at 0 (or, with --cache, the "
                          "frames are read from the cache)");
   render_cmd->add_option("--width", render.width, "Frame width in pixels, 16..8192")
-      ->check(CLI::Range(16, 8192));
+      ->check(WholeNumberIn(16, 8192));
   render_cmd->add_option("--height", render.height, "Frame height in pixels, 16..8192")
-      ->check(CLI::Range(16, 8192));
+      ->check(WholeNumberIn(16, 8192));
   render_cmd->add_option("--samples", render.samples, "Multisampling: 1, 2 or 4")
-      ->check(CLI::IsMember({1, 2, 4}));
+      ->check(WholeNumberOf({1, 2, 4}));
   render_cmd->add_option("--overlay", render.overlay,
                          "Debug overlays, comma-separated: paths, targets, trails, forces, "
                          "contacts; or none (default: the scene's render.overlay)");
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--encode-threads", render.encode_threads,
                          "Threads that encode and write PNGs while the next frame renders "
                          "(0: none, encode in turn; the bytes are the same either way)")
-      ->check(CLI::Range(0, 16))
+      ->check(WholeNumberIn(0, 16))
       ->capture_default_str();
   render_cmd->add_option("--video", render.video,
                          "Also write a video (.mp4, .webm or .gif) through the ffmpeg program");
@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
   diff_cmd->add_option("new", diff.cand, "New folder or PNG file (same kind as REF)")->required();
   diff_cmd->add_option("--max-diff", diff.max_diff,
                        "A pixel differs when a channel differs by more than N, 0..255 (default 0)")
-      ->check(CLI::Range(0, 255));
+      ->check(WholeNumberIn(0, 255));
   diff_cmd->add_option("--max-fraction", diff.max_fraction,
                        "Allowed fraction of differing pixels per frame, 0..1 (default 0; with "
                        "--psnr alone, not checked)")

@@ -1,8 +1,10 @@
 #include "app/option_checks.h"
 
+#include <algorithm>
 #include <charconv>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace guidesim {
 namespace {
@@ -30,6 +32,23 @@ CLI::Validator WholeNumberIn(long long lo, long long hi) {
         return "expected a whole number from " + range + Got(input);
       },
       "whole number, " + range);
+}
+
+CLI::Validator WholeNumberOf(std::initializer_list<long long> allowed) {
+  const std::vector<long long> values(allowed);
+  std::string list;
+  for (size_t i = 0; i < values.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + std::to_string(values[i]);
+  }
+  return CLI::Validator(
+      [values, list](std::string& input) {
+        long long v = 0;
+        if (ParseAll(input, &v) && std::find(values.begin(), values.end(), v) != values.end()) {
+          return std::string();
+        }
+        return "expected " + list + Got(input);
+      },
+      list);
 }
 
 }  // namespace guidesim

@@ -10,7 +10,9 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <string>
 #include <sys/wait.h>
+#include <vector>
 
 #include "io/png.h"
 
@@ -56,6 +58,44 @@ TEST(Cli, UsageMistakesExit2) {
       Guidesim("render " + kData + "small.yaml -o " + dir.string() + "/x --frames 2:99");
   EXPECT_EQ(range.status, 2);
   EXPECT_NE(range.err.find("outside the scene's frames 0:5"), std::string::npos) << range.err;
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
+// An integer option given a value that is not a whole number, or is out of its range, is a
+// usage error whose message names the option, says it takes a whole number and gives the
+// range; nothing is written.
+TEST(Cli, IntegerOptionsSayTheyTakeAWholeNumberInTheirRange) {
+  const fs::path dir = Scratch("whole_numbers");
+  const std::string render = "render " + kData + "small.yaml -o " + (dir / "x").string();
+  const std::string diff = "diff " + kData + " " + kData;
+  struct Case {
+    std::string command, option, expected;
+    std::vector<std::string> bad;
+  };
+  const std::vector<Case> cases = {
+      {render, "--width", "a whole number from 16 to 8192", {"16.5", "15", "8193", "1e3", "w"}},
+      {render, "--height", "a whole number from 16 to 8192", {"16.5", "15", "8193", "1e3"}},
+      {render, "--encode-threads", "a whole number from 0 to 16", {"1.5", "-1", "17"}},
+      {render, "--samples", "1, 2 or 4", {"3", "2.5", "0"}},
+      {diff, "--max-diff", "a whole number from 0 to 255", {"2.5", "-1", "256"}},
+  };
+  for (const Case& c : cases) {
+    for (const std::string& v : c.bad) {
+      const CmdResult r = Guidesim(c.command + " " + c.option + " " + v);
+      EXPECT_EQ(r.status, 2) << c.option << " " << v;
+      EXPECT_EQ(r.err.find(c.option + ": expected " + c.expected + ", got '" + v + "'\n"), 0u)
+          << r.err;
+    }
+  }
+  // --frames (render, export, merge): whole numbers, and a huge one is outside the frames.
+  CmdResult r = Guidesim(render + " --frames 1.5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--frames: expected A:B, A, A: or :B with whole numbers, got '1.5'"),
+            std::string::npos) << r.err;
+  r = Guidesim(render + " --frames 2:99999999999");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--frames: 2:99999999999 is outside the scene's frames 0:5"),
+            std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
