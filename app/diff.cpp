@@ -167,8 +167,8 @@ int RunDiff(const DiffArgs& args) {
   if (args.max_fraction && !(*args.max_fraction >= 0.0 && *args.max_fraction <= 1.0)) {
     return Usage("--max-fraction must be 0..1");
   }
-  if (args.min_psnr && !(std::isfinite(*args.min_psnr) && *args.min_psnr >= 0.0)) {
-    return Usage("--psnr must be a finite number of dB >= 0");
+  if (args.min_psnr && !(*args.min_psnr >= 0.0 && *args.min_psnr <= kMaxPsnrDb)) {
+    return Usage("--psnr must be 0..1000 (dB)");
   }
   const fs::path ref(args.ref), cand(args.cand);
   std::error_code ec;

@@ -6,6 +6,11 @@
 
 namespace guidesim {
 
+// The largest --psnr: far above the PSNR of any two different 8-bit frames diff reads (at
+// most about 131 dB, one channel off by one in 67,108,864 pixels); identical frames have an
+// infinite PSNR and pass any.
+inline constexpr double kMaxPsnrDb = 1000;
+
 struct DiffArgs {
   std::string ref;                 // folder or PNG file
   std::string cand;                // NEW: folder or PNG file (the same kind as ref)

@@ -192,9 +192,9 @@ int main(int argc, char** argv) {
   diff_cmd->add_option("--max-fraction", diff.max_fraction,
                        "Allowed fraction of differing pixels per frame, 0..1 (default 0; with "
                        "--psnr alone, not checked)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(NumberIn(0.0, 1.0));
   diff_cmd->add_option("--psnr", diff.min_psnr, "Minimum PSNR per frame in dB")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NumberIn(0.0, kMaxPsnrDb));
   diff_cmd->add_option("--out", diff.out,
                        "Write heat-map difference images into this folder (for frames that "
                        "differ)");

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +19,13 @@ bool ParseAll(const std::string& text, T* out) {
   if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
   const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
   return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+// A number as a person writes it: 1000000, 0.25, 1e-06.
+std::string Readable(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 std::string Got(const std::string& input) { return ", got '" + input + "'"; }
@@ -49,6 +58,17 @@ CLI::Validator WholeNumberOf(std::initializer_list<long long> allowed) {
         return "expected " + list + Got(input);
       },
       list);
+}
+
+CLI::Validator NumberIn(double lo, double hi) {
+  const std::string range = Readable(lo) + " to " + Readable(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& input) {
+        double v = 0;
+        if (ParseAll(input, &v) && std::isfinite(v) && v >= lo && v <= hi) return std::string();
+        return "expected a number from " + range + Got(input);
+      },
+      "number, " + range);
 }
 
 }  // namespace guidesim

@@ -12,5 +12,7 @@ namespace guidesim {
 CLI::Validator WholeNumberIn(long long lo, long long hi);
 // A whole number, one of `allowed` (in the order given): "expected 1, 2 or 4, got '3'".
 CLI::Validator WholeNumberOf(std::initializer_list<long long> allowed);
+// A finite number from lo to hi; not infinity, NaN or a value past the range of a double.
+CLI::Validator NumberIn(double lo, double hi);
 
 }  // namespace guidesim

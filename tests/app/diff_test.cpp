@@ -9,7 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <sys/wait.h>
+#include <utility>
+#include <vector>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -203,6 +206,26 @@ TEST(Cli_diff, UsageErrorsExit2) {
   EXPECT_EQ(Guidesim(f.Args() + " --psnr nan").status, 2);
   EXPECT_EQ(Guidesim(f.Args() + " --out " + f.cand.string()).status, 2);  // would overwrite
   EXPECT_TRUE(fs::exists(f.cand / Name(0)));
+}
+
+// --psnr takes 0 to 1000 dB and --max-fraction 0 to 1: infinity, NaN, a number past the range
+// of a double or past the option's own range is refused in one short line naming the range
+// as written (no 309-digit bound), exit 2; the bounds themselves are accepted.
+TEST(Cli_diff, FloatingOptionsRefuseInfiniteNanAndAbsurdValuesShortly) {
+  Folders f("floating");
+  const std::vector<std::pair<std::string, std::string>> options = {
+      {"--psnr", "0 to 1000"}, {"--max-fraction", "0 to 1"}};
+  for (const auto& [option, range] : options) {
+    for (const std::string v : {"1e999", "inf", "-inf", "nan", "1e300", "-0.5", "1001", "x"}) {
+      const CmdResult r = Guidesim(f.Args() + " " + option + " " + v);
+      EXPECT_EQ(r.status, 2) << option << " " << v;
+      const std::string line = option + ": expected a number from " + range + ", got '" + v + "'";
+      EXPECT_EQ(r.err.substr(0, r.err.find('\n')), line) << r.err;
+    }
+  }
+  EXPECT_EQ(Guidesim(f.Args() + " --psnr 1000").status, 0);
+  EXPECT_EQ(Guidesim(f.Args() + " --psnr 0 --max-fraction 1").status, 0);
+  EXPECT_EQ(Guidesim(f.Args() + " --max-fraction 1").status, 0);
 }
 
 TEST(Cli_diff, OutWritesHeatMaps) {
