@@ -262,16 +262,10 @@ int RunSimulate(const SimulateArgs& args) {
                  "would hold only the resumed steps' transitions): write it with a run of its own\n";
     return kExitUsage;
   }
-  if (!args.csv.empty() && args.csv == args.contacts_csv) {
-    std::cerr << "guidesim simulate: error: --csv and --contacts-csv name the same file '"
-              << args.csv << "'\n";
-    return kExitUsage;
-  }
-  if (!args.events_csv.empty() &&
-      (args.events_csv == args.csv || args.events_csv == args.contacts_csv)) {
-    std::cerr << "guidesim simulate: error: --events-csv and "
-              << (args.events_csv == args.csv ? "--csv" : "--contacts-csv")
-              << " name the same file '" << args.events_csv << "'\n";
+  if (!CheckOutputFiles("simulate",
+                        {{"--csv", args.csv}, {"--contacts-csv", args.contacts_csv},
+                         {"--events-csv", args.events_csv}, {"--cache", args.cache}},
+                        {{"SCENE", args.scene}})) {
     return kExitUsage;
   }
   if (args.checkpoint_every_given && args.cache.empty()) {
@@ -409,6 +403,11 @@ int RunRender(const RenderArgs& args) {
                  "would interleave their transitions): use simulate -v\n";
     return kExitUsage;
   }
+  if (!CheckOutputFiles("render", {{"--video", args.video}},
+                        {{"SCENE", args.scene}, {"--cache", args.cache}})) {
+    return kExitUsage;
+  }
+  ProtectCacheInput(args.cache);
   RenderShotOptions o;
   o.render = RenderOptions::FromModel(m);
   if (args.width) o.render.width = *args.width;

@@ -28,7 +28,31 @@ std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std
     std::cerr << r.diagnostics.Format();
     return std::nullopt;
   }
+  ProtectSceneInputs(*r.model);
   return std::move(r.model);
+}
+
+void ProtectSceneInputs(const Model& model) {
+  ProtectInputFile(model.file, "the scene file");
+  auto protect = [](const Shape& shape, auto& self) -> void {
+    if (shape.kind == ShapeKind::kMesh) ProtectInputFile(shape.mesh.file, "a mesh file");
+    for (const ShapeChild& c : shape.children) self(c.shape, self);
+  };
+  for (const Body& b : model.bodies) {
+    protect(b.shape, protect);
+    if (b.visual) ProtectInputFile(b.visual->mesh.file, "a mesh file");
+  }
+}
+
+void ProtectCacheInput(const std::string& cache) {
+  ProtectInputFile(cache, "the simulation cache");
+}
+
+bool CheckOutputFiles(const char* command, const std::vector<NamedPath>& outputs,
+                      const std::vector<NamedPath>& inputs) {
+  const Status s = CheckDistinctFiles(outputs, inputs);
+  if (!s.ok()) std::cerr << "guidesim " << command << ": error: " << s.message() << "\n";
+  return s.ok();
 }
 
 StopSignals::StopSignals() {

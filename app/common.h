@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "scene/model.h"
 #include "shot/frame_source.h"
 
@@ -15,6 +16,17 @@ namespace guidesim {
 // returns nullopt (the command exits 2). Mesh files are looked for in the scene's folder,
 // then in `assets`, then in the folders of GUIDESIM_ASSETS.
 std::optional<Model> LoadOrReport(const std::string& path, const std::vector<std::string>& assets);
+
+// Registers the files a command reads (core/atomic_file.h ProtectInputFile), so that no
+// output of the run can replace them: the scene file and every mesh file of `model`
+// (LoadOrReport does it), and `cache` when it is read (render, export, report).
+void ProtectSceneInputs(const Model& model);
+void ProtectCacheInput(const std::string& cache);
+
+// Two outputs naming one file, or an output naming an input (CheckDistinctFiles): prints
+// "guidesim COMMAND: error: ..." and returns false (the command exits 2).
+bool CheckOutputFiles(const char* command, const std::vector<NamedPath>& outputs,
+                      const std::vector<NamedPath>& inputs);
 
 // While one lives, SIGINT and SIGTERM set StopSignal() (the signal's number) instead of
 // killing the process, so that a command stops after the current frame or step and leaves

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/common.h"
 #include "core/atomic_file.h"
 #include "core/status.h"
 #include "io/image_diff.h"
@@ -219,6 +220,19 @@ int RunDiff(const DiffArgs& args) {
     }
   }
 
+  // No heat map or report may replace a frame compared (core/atomic_file.h).
+  for (const std::string& n : names) {
+    ProtectInputFile((ref_dir ? ref / n : ref).string(), "a frame");
+    ProtectInputFile((ref_dir ? cand / n : cand).string(), "a frame");
+  }
+  Folder out_folder;
+  if (!args.out.empty()) {
+    if (Status s = out_folder.Open(args.out); !s.ok()) {
+      std::cerr << "diff: error: " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  StopSignals stop_signals;  // Ctrl-C or SIGTERM: stop after the current frame
   std::vector<FrameResult> results;
   bool write_failed = false;
   // The table goes to stdout unless --summary; errors go to stderr either way.
@@ -227,6 +241,11 @@ int RunDiff(const DiffArgs& args) {
   };
   row("%-24s %8s %10s %10s  %s\n", "frame", "max diff", "fraction", "PSNR dB", "status");
   for (const std::string& n : names) {
+    if (const int signal = StopSignal(); signal != 0) {
+      std::fprintf(stderr, "diff: interrupted (%s) after %zu of %zu frames\n", SignalName(signal),
+                   results.size(), names.size());
+      return 128 + signal;
+    }
     const fs::path rp = ref_dir ? ref / n : ref, np = ref_dir ? cand / n : cand;
     Image heat;
     FrameResult r = Compare(n, rp, np, args, args.out.empty() ? nullptr : &heat);
@@ -240,14 +259,16 @@ int RunDiff(const DiffArgs& args) {
       row("%-24s %8d %10.6f %10s  %s\n", n.c_str(), r.max_diff, r.fraction,
           PsnrText(r.psnr).c_str(), StatusName(r.status));
       if (!args.out.empty()) {
-        const fs::path map = fs::path(args.out) / n;
         if (r.max_diff > 0) {
-          if (Status s = WritePng(map.string(), heat); !s.ok()) {
+          std::string bytes;
+          Status s = EncodePng(heat, &bytes);
+          if (s.ok()) s = WriteFileAtomically(out_folder, n, bytes);
+          if (!s.ok()) {
             std::cerr << "diff: error: " << s.message() << "\n";
             write_failed = true;
           }
-        } else if (std::error_code rm; fs::is_regular_file(fs::symlink_status(map, rm))) {
-          fs::remove(map, rm);  // identical now: no heat map, not even an old one
+        } else if (out_folder.IsRegularFile(n)) {
+          (void)out_folder.Remove(n);  // identical now: no heat map, not even an old one
         }
       }
     }

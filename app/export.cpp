@@ -45,6 +45,11 @@ int RunExport(const ExportArgs& args) {
       return kExitUsage;
     }
   }
+  if (!CheckOutputFiles("export", {{"-o", args.output}},
+                        {{"SCENE", args.scene}, {"--cache", args.cache}})) {
+    return kExitUsage;
+  }
+  ProtectCacheInput(args.cache);
   const auto start = std::chrono::steady_clock::now();
   GltfExporter exporter;
   GltfOptions options;

@@ -36,6 +36,9 @@ int RunMerge(const MergeArgs& args) {
               << args.video << "'\n";
     return kExitUsage;
   }
+  if (!CheckOutputFiles("merge", {{"--video", args.video}}, {{"SCENE", args.scene}})) {
+    return kExitUsage;
+  }
   o.video = args.video;
   o.force = args.force;
   o.progress = !args.quiet && Progress::StderrIsTerminal();

@@ -37,6 +37,7 @@ int RunReport(const ReportArgs& args) {
     }
     dir /= "report";
   }
+  ProtectCacheInput(args.cache);
   const auto start = std::chrono::steady_clock::now();
   // The folder must be there, writable and ours (locked) before the shot is simulated; it is
   // removed again if this run made it and writes nothing.

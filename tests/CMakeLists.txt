@@ -32,6 +32,7 @@ add_subdirectory(io)
 add_subdirectory(app)
 add_subdirectory(report)
 add_subdirectory(farm)
+add_subdirectory(security)
 
 # The image regression set (scripts/regress.sh): shipped scenes against tests/golden/scenes.
 add_test(NAME regress COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regress.sh

@@ -1,5 +1,7 @@
 #include "cache/cache.h"
 
+#include "core/atomic_file.h"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -83,8 +85,8 @@ std::string Reason(int e) {
 
 // Opens a regular file without blocking (a FIFO is refused, not waited on). -1 and the
 // reason on failure.
-int OpenRegular(const std::string& path, int flags, std::string* reason) {
-  const int fd = ::open(path.c_str(), flags | O_NONBLOCK | O_CLOEXEC, 0644);
+int OpenRegular(const std::string& path, int flags, std::string* reason, int dirfd = AT_FDCWD) {
+  const int fd = ::openat(dirfd, path.c_str(), flags | O_NONBLOCK | O_CLOEXEC | O_NOCTTY, 0644);
   if (fd < 0) {
     *reason = Reason(errno);
     return -1;
@@ -674,8 +676,18 @@ Status CacheWriter::Create(const std::string& path, const CacheIdentity& identit
   w.path_ = path;
   w.identity_ = identity;
   w.checkpoint_every_ = checkpoint_every;
+  // The name is checked as every output's is (core/atomic_file.h: no link, no device, no file
+  // this run reads), then opened through its folder without following a link. The cache is
+  // written in place (its records are appended and checked), not renamed into place.
+  Folder folder;
+  const std::filesystem::path p(path);
+  if (Status st = folder.Open(p.parent_path().string()); !st.ok()) return st.Prefixed(cannot);
+  const std::string name = p.filename().string();
+  if (Status st = CheckOutputTarget(folder, name, path); !st.ok()) {
+    return Status::Error("cannot write cache" + st.message().substr(std::string("cannot write").size()));
+  }
   std::string reason;
-  w.fd_ = OpenRegular(path, O_RDWR | O_CREAT, &reason);
+  w.fd_ = OpenRegular(name, O_RDWR | O_CREAT | O_NOFOLLOW, &reason, folder.fd());
   if (w.fd_ < 0) return Status::Error(cannot + reason);
   if (Status st = LockForWriting(w.fd_, path); !st.ok()) return st;
   std::uint64_t size = 0;

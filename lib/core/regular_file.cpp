@@ -39,9 +39,15 @@ std::string Limit(std::uint64_t limit) {
 // open(2) without blocking (a FIFO with no writer would block open itself), then fstat on the
 // descriptor: a regular file's descriptor (back in blocking mode) in *fd and its size in
 // *size, or an error (the reason) and *fd = -1.
-Status OpenRegular(const std::string& path, int* fd_out, std::uint64_t* size) {
+Status OpenRegular(int dirfd, const std::string& path, int extra_flags, int* fd_out,
+                   std::uint64_t* size) {
   *fd_out = -1;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  const int fd =
+      ::openat(dirfd, path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY | extra_flags);
+  if (fd < 0 && errno == ELOOP && (extra_flags & O_NOFOLLOW)) {
+    return Status::Error("it is a symbolic link (guidesim reads no file of an output folder "
+                         "through a link)");
+  }
   if (fd < 0) return Status::Error(ErrnoReason(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
@@ -74,10 +80,17 @@ std::string TooLargeReason(std::uint64_t found, std::uint64_t limit) {
 }
 
 Status ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes) {
+  return ReadRegularFileAt(AT_FDCWD, path, max_bytes, bytes, /*follow_links=*/true);
+}
+
+Status ReadRegularFileAt(int dirfd, const std::string& name, std::uint64_t max_bytes,
+                         std::string* bytes, bool follow_links) {
   bytes->clear();
   std::uint64_t size = 0;
   int fd = -1;
-  if (Status s = OpenRegular(path, &fd, &size); !s.ok()) return s;
+  if (Status s = OpenRegular(dirfd, name, follow_links ? 0 : O_NOFOLLOW, &fd, &size); !s.ok()) {
+    return s;
+  }
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
@@ -116,7 +129,7 @@ Status OpenRegularFile(const std::string& path, std::FILE** file) {
   *file = nullptr;
   std::uint64_t size = 0;
   int fd = -1;
-  if (Status s = OpenRegular(path, &fd, &size); !s.ok()) return s;
+  if (Status s = OpenRegular(AT_FDCWD, path, 0, &fd, &size); !s.ok()) return s;
   *file = ::fdopen(fd, "rb");
   if (!*file) {
     const int e = errno;

@@ -27,6 +27,12 @@ namespace guidesim {
 // *bytes is empty).
 Status ReadRegularFile(const std::string& path, std::uint64_t max_bytes, std::string* bytes);
 
+// The same for the file `name` of the folder open as `dirfd` (a name relative to it). Unless
+// follow_links, a symbolic link is refused ("it is a symbolic link ..."): for the files of an
+// output folder, which others may be able to write (docs/security.md).
+Status ReadRegularFileAt(int dirfd, const std::string& name, std::uint64_t max_bytes,
+                         std::string* bytes, bool follow_links);
+
 // Opens `path` for reading (a stream, no size limit) only if it is a regular file: the stream
 // in *file (the caller closes it), or an error whose message is the reason (*file nullptr).
 Status OpenRegularFile(const std::string& path, std::FILE** file);

@@ -99,7 +99,7 @@ VideoWriter::~VideoWriter() {
     std::fclose(pipe_);
     ::kill(pid_, SIGTERM);
     Wait();
-    std::remove(tmp_.c_str());
+    out_.reset();  // removes the temporary file
   }
   if (log_fd_ >= 0) ::close(log_fd_);
 }
@@ -124,10 +124,16 @@ Status VideoWriter::Open(const std::string& path, int width, int height, double 
   path_ = path;
   width_ = width;
   height_ = height;
-  const fs::path p(path);
-  const std::string tag = std::to_string(::getpid());
-  tmp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp." + tag + p.extension().string()))
-             .string();
+  // The one safe writer makes the temporary file (unpredictable name, no link followed, the
+  // final name checked); ffmpeg writes it through the descriptor it inherits as fd 3, so it
+  // never opens a name in the folder itself.
+  out_ = std::make_unique<AtomicFile>(path);
+  if (Status s = out_->Open(); !s.ok()) {
+    out_.reset();
+    return s;
+  }
+  const std::string ext = Extension(path);
+  const std::string format = ext == ".mp4" ? "mp4" : ext == ".webm" ? "webm" : "gif";
   if (log_fd_ < 0) {
     std::string tmpl = (fs::temp_directory_path() / "guidesim-ffmpeg-XXXXXX").string();
     log_fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
@@ -143,8 +149,10 @@ Status VideoWriter::Open(const std::string& path, int width, int height, double 
                                    "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s",
                                    std::to_string(width) + "x" + std::to_string(height), "-r",
                                    rate, "-i", "-"};
-  for (std::string& a : Codec(p.extension().string())) args.push_back(std::move(a));
-  args.push_back(tmp_);
+  for (std::string& a : Codec(ext)) args.push_back(std::move(a));
+  args.push_back("-f");
+  args.push_back(format);
+  args.push_back("file:/proc/self/fd/3");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -158,6 +166,7 @@ Status VideoWriter::Open(const std::string& path, int width, int height, double 
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], 0);
   posix_spawn_file_actions_adddup2(&actions, log_fd_, 2);
+  posix_spawn_file_actions_adddup2(&actions, out_->fd(), 3);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   sigset_t defaults;
@@ -193,7 +202,7 @@ Status VideoWriter::Write(const Image& image) {
     std::fclose(pipe_);
     pipe_ = nullptr;
     const int status = Wait();
-    std::remove(tmp_.c_str());
+    out_.reset();
     const std::string why = ReadLog();
     return Status::Error(
         "ffmpeg stopped taking frames for '" + path_ +
@@ -209,16 +218,13 @@ Status VideoWriter::Close() {
   const int status = Wait();
   if (!flushed || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string why = ReadLog();
-    std::remove(tmp_.c_str());
+    out_.reset();
     return Status::Error("ffmpeg failed writing '" + path_ +
                          "': " + (why.empty() ? "ffmpeg " + StatusText(status) : why));
   }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const std::string e = std::strerror(errno);
-    std::remove(tmp_.c_str());
-    return Status::Error("cannot write '" + path_ + "': " + e);
-  }
-  return OkStatus();
+  Status committed = out_->Commit();
+  out_.reset();
+  return committed;
 }
 
 }  // namespace guidesim

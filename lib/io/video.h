@@ -1,12 +1,15 @@
 #pragma once
 // Video output through the ffmpeg program: frames are piped to it as raw RGB. The file is
-// written under a temporary name and renamed when ffmpeg succeeds, like the frames; ffmpeg's
+// written under a temporary name (core/atomic_file.h: ffmpeg writes it through an inherited
+// descriptor) and renamed when ffmpeg succeeds, like the frames; ffmpeg's
 // messages go to an unlinked temporary file and become the error message when it fails.
 #include <sys/types.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/image.h"
 #include "core/status.h"
 
@@ -34,7 +37,8 @@ class VideoWriter {
   // ffmpeg's stderr goes to log_fd_, an unlinked temporary file (nothing to clean up).
   std::string ReadLog() const;
   int Wait();  // waits for ffmpeg; its wait status
-  std::string path_, tmp_;
+  std::string path_;
+  std::unique_ptr<AtomicFile> out_;  // the temporary file ffmpeg writes (fd 3 of ffmpeg)
   int log_fd_ = -1;
   pid_t pid_ = -1;
   std::FILE* pipe_ = nullptr;

@@ -236,13 +236,15 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
   const fs::path manifest_path = dir / "manifest.json";
   if (frames_to_folder) {
     std::map<std::string, std::string> same_shot;  // --resume is refused: not kept
-    if (Status s = CheckShotManifest(dir, manifest, o.force, &same_shot); !s.ok()) {
-      return Fail(ShotExit::kFailure, s.message());
+    if (Status s = CheckFramesHaveManifest(folder.folder(), o.force); !s.ok()) {
+      return fail_clean(ShotExit::kFailure, s.message());
+    }
+    if (Status s = CheckShotManifest(folder.folder(), manifest, o.force, &same_shot); !s.ok()) {
+      return fail_clean(ShotExit::kFailure, s.message());
     }
   }
-  auto write_manifest = [&]() {
-    return WriteFileAtomically(manifest_path.string(), manifest.ToJson());
-  };
+  ManifestSchedule schedule;
+  auto write_manifest = [&]() { return schedule.Write(folder.folder(), "manifest.json", manifest); };
 
   VideoWriter video;
   if (!o.video.empty()) {
@@ -326,7 +328,7 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
     }
     ++result.written;
     progress.Update(result.written);
-    if (frames_to_folder && result.written % 25 == 0) {
+    if (frames_to_folder && result.written % 25 == 0 && schedule.Due()) {
       collect_written();
       if (frame_status = write_manifest(); !frame_status.ok()) break;
     }

@@ -18,6 +18,11 @@ namespace guidesim {
 // bytes: room for the most frames a scene may have, limits::kMaxFrames = 1,000,000).
 inline constexpr std::uint64_t kMaxManifestBytes = std::uint64_t{128} << 20;  // 128 MiB
 
+// "frame_NNNNN.png", the name of a frame's file.
+std::string FrameFileName(std::int64_t frame);
+// The reverse: true when `name` is FrameFileName(n) for some frame n >= 0 (its one spelling).
+bool ParseFrameFileName(const std::string& name, std::int64_t* frame);
+
 // The hash of the poses a frame shows (positions, orientations, visibility).
 std::uint64_t HashPoses(const std::vector<BodyPose>& poses);
 
@@ -31,8 +36,11 @@ struct Manifest {
 
   // The same scene, version and picture settings (frames may differ).
   bool SameShot(const Manifest& other) const;
+  // The JSON text, in time linear in the frames (1e6 frames: docs/security.md).
   std::string ToJson() const;
-  // Parses `text`; an error when it is not a guidesim manifest.
+  // Parses `text`; an error when it is not a guidesim manifest, or when it lists a name that
+  // is not one of the shot's frames (FrameFileName(n), 0 <= n < frame_count) or a state hash
+  // that is not 16 hex digits: a list that names other files is never taken.
   static Status FromJson(const std::string& text, Manifest* out);
 };
 

@@ -52,6 +52,14 @@ std::string OtherShot(const Manifest& m, const Manifest& want, const Manifest* p
   return "";
 }
 
+// A frame of the folder: a PNG, and no link (what it points to is no frame of this shot).
+Status ReadFrame(const Folder& folder, const std::string& name, Image* image) {
+  if (!folder.IsRegularFile(name) && folder.Exists(name)) {
+    return Status::Error("not a regular file (a link, a folder or a device)");
+  }
+  return ReadPng(folder.PathOf(name), image);
+}
+
 }  // namespace
 
 std::string FrameRanges(const std::vector<std::int64_t>& frames, std::size_t max_ranges) {
@@ -94,17 +102,26 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
     return Fail(ShotExit::kFailure, "cannot read '" + o.scene_path + "': " + s.message());
   }
   // No chunk may be rendering while the lists are read and replaced (they share the lock).
+  // The folder is read and changed through its descriptor; its chunks folder too, never
+  // through a link (docs/security.md).
+  Folder folder;
+  if (Status s = folder.Open(dir.string()); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   FolderLock lock;
-  if (Status s = lock.Acquire(dir.string()); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+  if (Status s = lock.Acquire(folder, FolderLock::Mode::kExclusive, FolderLock::kLockFileName, "");
+      !s.ok()) {
+    return Fail(ShotExit::kFailure, s.message());
+  }
   const Manifest want = NewShotManifest(m, scene_bytes, 0, 0, 0);
 
   // The lists: manifest.json, then the chunks' in their frames' order.
   std::vector<Listing> listings;
   std::vector<std::string> problems;  // unreadable manifests, or of another shot
   std::vector<fs::path> dropped;      // --force: those, replaced
-  auto read_listing = [&](const fs::path& file, Listing listing) {
+  Folder chunks;
+  auto read_listing = [&](const Folder& in, const std::string& name, Listing listing) {
+    const fs::path file = &in == &folder ? fs::path(name) : fs::path(kChunksFolder) / name;
     std::string text;
-    Status s = ReadRegularFile((dir / file).string(), kMaxManifestBytes, &text);
+    Status s = ReadRegularFileAt(in.fd(), name, kMaxManifestBytes, &text, /*follow_links=*/false);
     if (s.ok()) s = Manifest::FromJson(text, &listing.manifest);
     if (!s.ok()) {
       problems.push_back(file.string() + ": cannot be read: " + s.message());
@@ -114,14 +131,16 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
     listing.file = file;
     listings.push_back(std::move(listing));
   };
-  if (fs::exists(fs::symlink_status(dir / "manifest.json", ec))) read_listing("manifest.json", {});
-  std::vector<Listing> chunks;
-  const fs::path chunks_dir = dir / kChunksFolder;
-  if (fs::is_directory(fs::status(chunks_dir, ec))) {
+  if (fs::exists(fs::symlink_status(dir / "manifest.json", ec))) {
+    read_listing(folder, "manifest.json", {});
+  }
+  if (fs::exists(fs::symlink_status(dir / kChunksFolder, ec))) {
+    if (Status s = chunks.OpenInside(folder, kChunksFolder); !s.ok()) {
+      return Fail(ShotExit::kFailure, s.message());
+    }
     std::vector<std::pair<std::pair<std::int64_t, std::int64_t>, std::string>> names;
-    for (const fs::directory_entry& e : fs::directory_iterator(chunks_dir, ec)) {
+    for (const std::string& name : chunks.Names()) {
       Listing l;
-      const std::string name = e.path().filename().string();
       if (ParseChunkManifestName(name, &l.first, &l.last)) names.push_back({{l.first, l.last}, name});
     }
     std::sort(names.begin(), names.end());
@@ -130,7 +149,7 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
       l.chunk = true;
       l.first = range.first;
       l.last = range.second;
-      read_listing(fs::path(kChunksFolder) / name, l);
+      read_listing(chunks, name, l);
     }
   }
   // The picture settings: the newest chunk's (the latest work: a folder re-rendered with
@@ -198,7 +217,7 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
       missing.push_back(f);
     } else {
       Image image;
-      Status s = ReadPng((dir / name).string(), &image);
+      Status s = ReadFrame(folder, name, &image);
       if (s.ok() && (image.width != picture.width || image.height != picture.height)) {
         s = Status::Error(std::to_string(image.width) + "x" + std::to_string(image.height) +
                           ", not " + std::to_string(picture.width) + "x" +
@@ -254,7 +273,7 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
   Manifest merged = picture;
   merged.frames.clear();
   for (const auto& [name, entry] : listed) merged.frames[name] = entry.first;
-  if (Status s = WriteFileAtomically((dir / "manifest.json").string(), merged.ToJson()); !s.ok()) {
+  if (Status s = WriteFileAtomically(folder, "manifest.json", merged.ToJson()); !s.ok()) {
     return Fail(ShotExit::kFailure, s.message());
   }
   result.listed = static_cast<int>(merged.frames.size());
@@ -266,12 +285,13 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
   for (const fs::path& f : dropped) {
     if (f != "manifest.json") remove.push_back(f);
   }
+  // Through the chunks folder's descriptor: nothing outside it is ever removed.
   for (const fs::path& f : remove) {
-    fs::remove(dir / f, ec);
     const std::string stem = f.stem().string();  // chunk_AAAAA-BBBBB
-    fs::remove(dir / kChunksFolder / ("." + stem + ".lock"), ec);
+    (void)chunks.Remove(f.filename().string());
+    (void)chunks.Remove("." + stem + ".lock");
   }
-  fs::remove(chunks_dir, ec);  // only if empty
+  if (chunks.is_open()) (void)folder.RemoveEmptyFolder(kChunksFolder);  // only if empty
 
   if (!o.video.empty()) {
     VideoWriter video;
@@ -282,7 +302,8 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
     }
     for (std::int64_t f = first; f <= last; ++f) {
       Image image;
-      Status s = ReadPng((dir / FrameFileName(f)).string(), &image);
+      const std::string name = FrameFileName(f);
+      Status s = ReadFrame(folder, name, &image);
       if (s.ok()) s = video.Write(image);
       if (!s.ok()) {
         result.exit = ShotExit::kFailure;

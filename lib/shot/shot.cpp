@@ -36,6 +36,23 @@ double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The rows written to a CSV whose length the scene cannot bound before the run (the contacts
+// CSV, the events CSV): past limits::kMaxCsvRows the run stops with an error, as --csv's
+// length is refused before it starts.
+struct RowBudget {
+  const char* option;
+  const std::string& path;
+  std::int64_t rows = 0;
+  Status Exceeded(double time) const {
+    char when[64];
+    std::snprintf(when, sizeof when, "%.6g", time);
+    return Status::Error(std::string(option) + " '" + path + "' reached its limit of " +
+                         std::to_string(limits::kMaxCsvRows) + " rows at t = " + when +
+                         " s: nothing was written (shorten the duration, or write it for a part "
+                         "of the shot)");
+  }
+};
+
 ShotResult Fail(ShotExit exit, std::string error) {
   ShotResult r;
   r.exit = exit;
@@ -151,22 +168,35 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   std::map<std::string, std::string> existing;  // frames kept by --resume
   if (frames_to_folder) {
     std::map<std::string, std::string> same_shot;
-    if (Status s = CheckShotManifest(dir, manifest, o.force, &same_shot); !s.ok()) {
+    if (Status s = CheckFramesHaveManifest(folder.folder(), o.force); !s.ok()) {
+      return fail_clean(ShotExit::kFailure, s.message());
+    }
+    if (Status s = CheckShotManifest(folder.folder(), manifest, o.force, &same_shot); !s.ok()) {
       return fail_clean(ShotExit::kFailure, s.message());
     }
     if (o.resume && o.video.empty()) existing = std::move(same_shot);
     if (o.chunk) {
       // The other chunks' lists too (of this shot, or refused): --resume keeps what any of
       // them has, whatever the chunks' sizes were.
-      if (Status s = CheckChunkManifests(dir, manifest, o.force, &same_shot); !s.ok()) {
+      if (Status s = CheckChunkManifests(folder.folder(), folder.chunks(), manifest, o.force,
+                                         &same_shot);
+          !s.ok()) {
         return fail_clean(ShotExit::kFailure, s.message());
       }
       if (o.resume) existing.insert(same_shot.begin(), same_shot.end());
     }
   }
+  const Folder& manifest_folder = o.chunk ? folder.chunks() : folder.folder();
+  const std::string manifest_name = manifest_file.filename().string();
+  ManifestSchedule schedule;
   auto write_manifest = [&]() {
-    return WriteFileAtomically(manifest_path.string(), manifest.ToJson());
+    return schedule.Write(manifest_folder, manifest_name, manifest);
   };
+  if (frames_to_folder && o.chunk) {
+    // A chunk's list is there before its first frame: a folder never holds frames that no
+    // list claims (CheckFramesHaveManifest), even while its chunks run.
+    if (Status s = write_manifest(); !s.ok()) return fail_clean(ShotExit::kFailure, s.message());
+  }
 
   VideoWriter video;
   if (!o.video.empty()) {
@@ -209,8 +239,9 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
       if (!frame_status.ok()) return false;
     }
     if (auto it = existing.find(name); it != existing.end() && it->second == state_hash) {
-      Image old;  // --resume: the file must be a valid PNG of the right size
-      if (ReadPng((dir / name).string(), &old).ok() && old.width == options.width &&
+      Image old;  // --resume: the file must be a valid PNG of the right size, and no link
+      if (folder.folder().IsRegularFile(name) && ReadPng((dir / name).string(), &old).ok() &&
+          old.width == options.width &&
           old.height == options.height) {
         manifest.frames[name] = state_hash;
         renderer->AdvanceCamera(f);  // a smoothed follow camera sees every frame
@@ -238,7 +269,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
     ++result.written;
     if (o.profile) ++o.profile->frames;
     progress.Update(result.written + result.kept);
-    if (frames_to_folder && result.written % 25 == 0) {
+    if (frames_to_folder && result.written % 25 == 0 && schedule.Due()) {
       collect_written();
       frame_status = write_manifest();
       if (!frame_status.ok()) return false;
@@ -265,6 +296,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
       // Also after a failed write (a full disk): the frames that are whole stay usable.
       manifest_error = write_manifest();
     } else {
+      if (o.chunk) (void)folder.chunks().Remove(manifest_name);  // the empty list of its start
       remove_if_made();  // nothing in it: leave no folder or manifest behind
     }
   }
@@ -350,11 +382,15 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
     world.emplace(model);
     sampler.emplace(*world);
   }
-  // The scripts' transitions (small: a few per script), kept until the end.
+  // The scripts' transitions, streamed to the events CSV with the other rows (flush_rows).
   std::string event_rows = std::string(EventsHeader()) + "\n";
+  RowBudget event_budget{"--events-csv", o.events_csv}, contact_budget{"--contacts-csv", o.contacts_csv};
   auto log_transitions = [&]() {
     for (const ScriptLogEntry& e : world->script_log()) {
-      if (events_csv) AppendEventRow(*world, e, &event_rows);
+      if (events_csv) {
+        AppendEventRow(*world, e, &event_rows);
+        ++event_budget.rows;
+      }
       if (o.on_transition) o.on_transition(world->DescribeTransition(e));
     }
   };
@@ -371,8 +407,13 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
       ok = std::fwrite(contact_rows.data(), 1, contact_rows.size(), contacts_csv->file()) ==
                contact_rows.size() && ok;
     }
+    if (events_csv) {
+      ok = std::fwrite(event_rows.data(), 1, event_rows.size(), events_csv->file()) ==
+               event_rows.size() && ok;
+    }
     rows.clear();
     contact_rows.clear();
+    event_rows.clear();
     return ok;
   };
   if (csv) {
@@ -395,11 +436,18 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   auto after_step = [&]() {
     progress.Update(static_cast<long>(world->state().step));
     log_transitions();
-    if (csv || contacts_csv) {
+    if (csv || contacts_csv || events_csv) {
       PhaseTimer timer(o.profile, Phase::kWrite);
       if (csv) AppendTelemetryRows(*world, &rows);
-      if (contacts_csv) AppendContactRows(*world, &contact_rows);
-      if (rows.size() + contact_rows.size() > (1u << 20) && !flush_rows()) {
+      if (contacts_csv) contact_budget.rows += AppendContactRows(*world, &contact_rows);
+      // The rows the scene cannot bound before the run (contacts, transitions): a limit.
+      for (const RowBudget* b : {&event_budget, &contact_budget}) {
+        if (b->rows > limits::kMaxCsvRows) {
+          write_status = b->Exceeded(world->state().time);
+          return false;
+        }
+      }
+      if (rows.size() + contact_rows.size() + event_rows.size() > (1u << 20) && !flush_rows()) {
         write_status = Status::Error("cannot write '" + (csv ? o.csv : o.contacts_csv) +
                                      "': " + std::strerror(errno));
         return false;
@@ -458,13 +506,9 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
       for (size_t k = 1; k < files.size(); ++k) {
         names += (k + 1 == files.size() ? " and " : ", ") + files[k];
       }
-      const bool events_written =
-          !events_csv ||
-          (std::fwrite(event_rows.data(), 1, event_rows.size(), events_csv->file()) ==
-               event_rows.size() &&
-           events_csv->Commit().ok());
       const bool written = flush_rows() && (!csv || csv->Commit().ok()) &&
-                           (!contacts_csv || contacts_csv->Commit().ok()) && events_written;
+                           (!contacts_csv || contacts_csv->Commit().ok()) &&
+                           (!events_csv || events_csv->Commit().ok());
       const bool one = files.size() == 1;
       result.note = written ? names + (one ? " holds" : " hold") + " the steps before it"
                             : names + " could not be written either";
@@ -474,22 +518,14 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   if (cache.is_open()) {
     if (Status s = cache.Finish(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
   }
-  if (events_csv) {
-    if (std::fwrite(event_rows.data(), 1, event_rows.size(), events_csv->file()) != event_rows.size()) {
-      return Fail(ShotExit::kFailure, "cannot write '" + o.events_csv + "': " + std::strerror(errno));
-    }
-    if (Status s = events_csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
-  }
-  if (csv || contacts_csv) {
+  if (csv || contacts_csv || events_csv) {
     if (!flush_rows()) {
-      return Fail(ShotExit::kFailure, "cannot write '" + (csv ? o.csv : o.contacts_csv) +
+      return Fail(ShotExit::kFailure, "cannot write '" + (csv ? o.csv : contacts_csv ? o.contacts_csv : o.events_csv) +
                                           "': " + std::strerror(errno));
     }
-    if (csv) {
-      if (Status s = csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
-    }
-    if (contacts_csv) {
-      if (Status s = contacts_csv->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
+    for (std::optional<AtomicFile>* f : {&csv, &contacts_csv, &events_csv}) {
+      if (!*f) continue;
+      if (Status s = (*f)->Commit(); !s.ok()) return Fail(ShotExit::kFailure, s.message());
     }
   }
   result.substeps_capped = world->substeps_capped();

@@ -1,6 +1,11 @@
 #include "shot/shot_folder.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <vector>
 #include <system_error>
@@ -23,11 +28,12 @@ Status ShotFolder::Open(const fs::path& dir, FolderLock::Mode mode) {
   }
   fs::create_directories(dir, ec);
   if (ec) return Status::Error("cannot create output folder '" + dir.string() + "': " + ec.message());
-  AtomicFile probe((dir / ".guidesim-write-test").string());
+  if (Status s = folder_.Open(dir.string()); !s.ok()) return s;
+  AtomicFile probe(folder_, ".guidesim-write-test");
   if (Status s = probe.Open(); !s.ok()) {
     return Status::Error("output folder '" + dir.string() + "' is not writable: " + s.message());
   }
-  return lock_.Acquire(dir.string(), mode);
+  return lock_.Acquire(folder_, mode, FolderLock::kLockFileName, "");
 }
 
 std::string ChunkManifestName(std::int64_t first, std::int64_t last) {
@@ -49,24 +55,16 @@ bool ParseChunkManifestName(const std::string& name, std::int64_t* first, std::i
   return ChunkManifestName(a, b) == name;  // the canonical spelling only
 }
 
-std::string FrameFileName(std::int64_t frame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(frame));
-  return name;
-}
-
 Status ShotFolder::LockChunk(std::int64_t first, std::int64_t last) {
-  const fs::path chunks = dir_ / kChunksFolder;
-  std::error_code ec;
-  made_chunks_ = !fs::exists(fs::symlink_status(chunks, ec));
-  fs::create_directories(chunks, ec);
-  if (ec) {
-    return Status::Error("cannot create the chunks folder '" + chunks.string() + "': " +
-                         ec.message());
+  made_chunks_ = ::mkdirat(folder_.fd(), kChunksFolder, 0755) == 0;
+  if (!made_chunks_ && errno != EEXIST) {
+    return Status::Error("cannot create the chunks folder '" + folder_.PathOf(kChunksFolder) +
+                         "': " + std::strerror(errno));
   }
+  if (Status s = chunks_.OpenInside(folder_, kChunksFolder); !s.ok()) return s;
   const std::string name = ChunkManifestName(first, last);
   const std::string lock_name = "." + name.substr(0, name.size() - 5) + ".lock";
-  return chunk_lock_.Acquire(chunks.string(), FolderLock::Mode::kExclusive, lock_name,
+  return chunk_lock_.Acquire(chunks_, FolderLock::Mode::kExclusive, lock_name,
                              "frames " + std::to_string(first) + ":" + std::to_string(last) +
                                  " of output folder '" + dir_.string() + "'");
 }
@@ -74,17 +72,31 @@ Status ShotFolder::LockChunk(std::int64_t first, std::int64_t last) {
 void ShotFolder::RemoveIfMade() {
   chunk_lock_.Release(/*remove_file=*/true);
   if (made_chunks_) {
-    std::error_code ec;
-    fs::remove(dir_ / kChunksFolder, ec);  // only if empty: no other chunk is in it
+    (void)folder_.RemoveEmptyFolder(kChunksFolder);  // only if empty: no other chunk is in it
   }
   if (made_.empty()) return;
   // A shared holder: only while no other chunk holds the folder (else it keeps its lock file).
   if (!lock_.Release(/*remove_file=*/true)) return;
   for (fs::path p = dir_;; p = p.parent_path()) {
     std::error_code ec;
-    fs::remove(p, ec);  // only if empty
+    if (fs::is_directory(fs::symlink_status(p, ec))) fs::remove(p, ec);  // only if empty
     if (p == made_ || p.empty() || p == p.parent_path()) break;
   }
+}
+
+bool ManifestSchedule::Due() const {
+  const double since =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_end_).count();
+  return since >= 20 * last_seconds_;
+}
+
+Status ManifestSchedule::Write(const Folder& folder, const std::string& name,
+                               const Manifest& manifest) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Status s = WriteFileAtomically(folder, name, manifest.ToJson());
+  last_end_ = std::chrono::steady_clock::now();
+  last_seconds_ = std::chrono::duration<double>(last_end_ - t0).count();
+  return s;
 }
 
 void ManifestFrames::Collect(FrameWriter& writer, Manifest* manifest) {
@@ -110,26 +122,54 @@ Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int
   return manifest;
 }
 
-Status CheckShotManifest(const fs::path& dir, const Manifest& manifest, bool force,
+Status CheckFramesHaveManifest(const Folder& folder, bool force) {
+  if (force) return OkStatus();
+  std::vector<std::string> frames;
+  bool listed = false;
+  for (const std::string& name : folder.Names()) {
+    std::int64_t frame = 0;
+    if (ParseFrameFileName(name, &frame)) frames.push_back(name);
+    if (name == "manifest.json") listed = true;
+  }
+  if (frames.empty() || listed) return OkStatus();
+  Folder chunks;
+  std::int64_t first = 0, last = 0;
+  if (chunks.OpenInside(folder, kChunksFolder).ok()) {
+    for (const std::string& name : chunks.Names()) {
+      if (ParseChunkManifestName(name, &first, &last)) return OkStatus();  // a farm's shot
+    }
+  }
+  return Status::Error("output folder '" + folder.path() + "' holds " +
+                       std::to_string(frames.size()) + " frame file" +
+                       (frames.size() == 1 ? "" : "s") + " (" + frames.front() +
+                       (frames.size() > 1 ? ", ..." : "") +
+                       ") but no manifest.json: they are not a guidesim shot's, or their "
+                       "manifest was lost; use --force to overwrite them, or choose another -o");
+}
+
+Status CheckShotManifest(const Folder& dir, const Manifest& manifest, bool force,
                          std::map<std::string, std::string>* same_shot_frames,
-                         const fs::path& file) {
+                         const Folder* chunks, const std::string& chunk_name) {
   same_shot_frames->clear();
-  const fs::path path = dir / file;
-  std::error_code ec;
-  if (!fs::exists(fs::status(path, ec))) return OkStatus();
+  const Folder& holder = chunks ? *chunks : dir;
+  const std::string name = chunks ? chunk_name : "manifest.json";
+  const std::string shown = chunks ? std::string(kChunksFolder) + "/" + chunk_name : "";
+  struct stat st {};
+  if (::fstatat(holder.fd(), name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0) return OkStatus();
   std::string text;
-  Status read = ReadRegularFile(path.string(), kMaxManifestBytes, &text);
-  if (!read.ok()) read = read.Prefixed("cannot read '" + path.string() + "': ");
-  if (!fs::is_regular_file(fs::status(path, ec))) {
-    // A folder, FIFO or device: neither readable nor replaceable (read without blocking).
+  Status read = ReadRegularFileAt(holder.fd(), name, kMaxManifestBytes, &text,
+                                  /*follow_links=*/false);
+  if (!read.ok()) read = read.Prefixed("cannot read '" + holder.PathOf(name) + "': ");
+  if (!S_ISREG(st.st_mode)) {
+    // A link, folder, FIFO or device: neither readable nor replaceable (read without blocking).
     return Status::Error(read.message() + ": remove it, or choose another -o");
   }
   Manifest old;
   const Status parsed = read.ok() ? Manifest::FromJson(text, &old) : read;
   if ((!parsed.ok() || !old.SameShot(manifest)) && !force) {
-    return Status::Error("output folder '" + dir.string() +
+    return Status::Error("output folder '" + dir.path() +
                          "' holds frames of another shot (" +
-                         (file == "manifest.json" ? "" : file.string() + ": ") +
+                         (shown.empty() ? "" : shown + ": ") +
                          "different scene, guidesim version, fps, size or samples" +
                          (parsed.ok() ? "" : "; " + parsed.message()) +
                          "): use --force to overwrite it, or choose another -o");
@@ -138,21 +178,15 @@ Status CheckShotManifest(const fs::path& dir, const Manifest& manifest, bool for
   return OkStatus();
 }
 
-Status CheckChunkManifests(const fs::path& dir, const Manifest& manifest, bool force,
-                           std::map<std::string, std::string>* same_shot_frames) {
+Status CheckChunkManifests(const Folder& dir, const Folder& chunks, const Manifest& manifest,
+                           bool force, std::map<std::string, std::string>* same_shot_frames) {
   same_shot_frames->clear();
-  std::error_code ec;
-  std::vector<std::string> names;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir / kChunksFolder, ec)) {
+  // Names() is sorted: the same message whatever the folder's order.
+  for (const std::string& name : chunks.Names()) {
     std::int64_t first = 0, last = 0;
-    const std::string name = e.path().filename().string();
-    if (ParseChunkManifestName(name, &first, &last)) names.push_back(name);
-  }
-  std::sort(names.begin(), names.end());  // the same message whatever the folder's order
-  for (const std::string& name : names) {
+    if (!ParseChunkManifestName(name, &first, &last)) continue;
     std::map<std::string, std::string> frames;
-    if (Status s = CheckShotManifest(dir, manifest, force, &frames, fs::path(kChunksFolder) / name);
-        !s.ok()) {
+    if (Status s = CheckShotManifest(dir, manifest, force, &frames, &chunks, name); !s.ok()) {
       return s;
     }
     same_shot_frames->insert(frames.begin(), frames.end());

@@ -2,6 +2,7 @@
 // The output folder of a render (RenderShot, RenderCompareShot) or a report: made and locked
 // before any work, removed again if the run wrote nothing into it, and (renders) its manifest
 // checked against the shot about to be written.
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -32,8 +33,14 @@ class ShotFolder {
   // holder removes nothing while other chunks hold the folder.
   void RemoveIfMade();
   const std::filesystem::path& dir() const { return dir_; }
+  // The folder, open (Open), and its chunks folder (LockChunk): their files are read and
+  // written through these, never through a link planted in the folder.
+  const Folder& folder() const { return folder_; }
+  const Folder& chunks() const { return chunks_; }
 
  private:
+  Folder folder_;
+  Folder chunks_;
   FolderLock lock_;
   FolderLock chunk_lock_;
   std::filesystem::path dir_;
@@ -49,13 +56,26 @@ inline constexpr const char* kChunksFolder = "chunks";
 std::string ChunkManifestName(std::int64_t first, std::int64_t last);
 // The reverse: true when `name` is a chunk manifest's name (as ChunkManifestName spells it).
 bool ParseChunkManifestName(const std::string& name, std::int64_t* first, std::int64_t* last);
-// "frame_NNNNN.png", the name of a frame's file.
-std::string FrameFileName(std::int64_t frame);
 
 // The manifest of a shot about to be rendered (no frames yet): guidesim's version, the hash of
 // the scene file's bytes, the fps, the frames' size and multisampling, the frame count.
 Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
                          int height, int samples);
+
+// When a render rewrites its manifest (every 25 frames, RenderShot): only once the time since
+// the last write is at least 20 times what that write took, so that rewriting a list that
+// grows with the shot costs at most about 5% of the run (linear in the frames, not quadratic:
+// 20,000 frames spent most of 125 s there). The last write, at the end, is always made.
+class ManifestSchedule {
+ public:
+  bool Due() const;
+  // Writes `manifest` as `name` in `folder` atomically, and times it.
+  Status Write(const Folder& folder, const std::string& name, const Manifest& manifest);
+
+ private:
+  std::chrono::steady_clock::time_point last_end_{};
+  double last_seconds_ = 0;
+};
 
 // The frames handed to a FrameWriter, listed in the manifest only once they are whole on disk.
 class ManifestFrames {
@@ -70,16 +90,23 @@ class ManifestFrames {
   std::map<std::string, std::string> submitted_;  // file name -> state hash, being written
 };
 
-// Checks dir/FILE (default manifest.json), if there is one, against `manifest` (the shot about
-// to be written): a manifest of another shot, or one that cannot be read, is an error unless
-// `force`. When it is the same shot, *same_shot_frames gets the frames it lists (what
-// --resume may keep); else it is left empty.
-Status CheckShotManifest(const std::filesystem::path& dir, const Manifest& manifest, bool force,
+// A folder holds one shot: frame files (frame_*.png) with no manifest of a shot beside them
+// (manifest.json, or a chunk's list in chunks/) are someone else's, and are refused unless
+// `force`: "output folder 'D' holds N frame files (frame_00000.png, ...) but no manifest.json
+// ...".
+Status CheckFramesHaveManifest(const Folder& folder, bool force);
+
+// Checks the folder's manifest.json (or, with `chunks`, the chunk list `chunk_name` in it), if
+// there is one, against `manifest` (the shot about to be written): a manifest of another shot,
+// or one that cannot be read (a link, a list naming other files), is an error unless `force`.
+// When it is the same shot, *same_shot_frames gets the frames it lists (what --resume may
+// keep); else it is left empty.
+Status CheckShotManifest(const Folder& dir, const Manifest& manifest, bool force,
                          std::map<std::string, std::string>* same_shot_frames,
-                         const std::filesystem::path& file = "manifest.json");
-// The same for every chunk manifest in dir/chunks (render --chunk): *same_shot_frames gets the
-// frames all those of this shot list.
-Status CheckChunkManifests(const std::filesystem::path& dir, const Manifest& manifest, bool force,
-                           std::map<std::string, std::string>* same_shot_frames);
+                         const Folder* chunks = nullptr, const std::string& chunk_name = "");
+// The same for every chunk manifest in the chunks folder (render --chunk): *same_shot_frames
+// gets the frames all those of this shot list.
+Status CheckChunkManifests(const Folder& dir, const Folder& chunks, const Manifest& manifest,
+                           bool force, std::map<std::string, std::string>* same_shot_frames);
 
 }  // namespace guidesim

@@ -32,7 +32,7 @@ const char* ContactsHeader() {
          "nx,ny,nz,substeps";
 }
 
-void AppendContactRows(const World& world, std::string* out) {
+std::int64_t AppendContactRows(const World& world, std::string* out) {
   std::vector<World::ContactReport> reports;
   world.ContactReports(&reports);
   const Model& model = world.model();
@@ -56,6 +56,7 @@ void AppendContactRows(const World& world, std::string* out) {
     *out += std::to_string(world.substeps());
     *out += '\n';
   }
+  return static_cast<std::int64_t>(reports.size());
 }
 
 void AppendNumber(double value, std::string* out) {

@@ -1,6 +1,7 @@
 #pragma once
 // Telemetry CSV (scene format v1, "Outputs"): one row per body per control timestep,
 // starting at time = 0. Numbers are written in the shortest form that reads back exactly.
+#include <cstdint>
 #include <string>
 
 #include "sim/world.h"
@@ -18,7 +19,8 @@ void AppendTelemetryRows(const World& world, std::string* out);
 // torques in N m on body_a about its centre of mass, depths in m, area in m^2, the centre of
 // pressure in world m, the normal into body_a, substeps the count of that timestep.
 const char* ContactsHeader();
-void AppendContactRows(const World& world, std::string* out);
+// Returns the count of rows appended.
+std::int64_t AppendContactRows(const World& world, std::string* out);
 
 // The events CSV (simulate --events-csv; docs/guidance.md, "Scripts"): one row per script
 // transition, in the order they fired: time (s), script, from (empty at the script's start),

@@ -119,7 +119,7 @@ TEST(CliRobust, ManifestThatIsNotARegularFileIsRefusedAtOnce) {
   };
   const std::vector<Case> cases = {
       {"zero", [](const fs::path& m) { fs::create_symlink("/dev/zero", m); },
-       "it is not a regular file but a character device"},
+       "it is a symbolic link (guidesim reads no file of an output folder through a link)"},
       {"folder", [](const fs::path& m) { fs::create_directories(m / "x"); }, "it is a directory"},
       {"fifo", [](const fs::path& m) { ASSERT_EQ(::mkfifo(m.c_str(), 0644), 0); },
        "it is not a regular file but a FIFO"},
@@ -243,7 +243,7 @@ TEST(CliRobust, SignalsStopSimulateWithoutLeavingItsCsv) {
     fs::create_directories(csvdir);
     Child c;
     Spawn(&c, dir, {"simulate", LongScene(dir).string(), "--csv", (csvdir / "t.csv").string()});
-    ASSERT_TRUE(WaitFor([&] { return HasEntryContaining(csvdir, ".tmp."); }));
+    ASSERT_TRUE(WaitFor([&] { return HasEntryContaining(csvdir, ".tmp-"); }));
     ::kill(c.pid, sig);
     EXPECT_EQ(c.Wait(), 128 + sig);
     const std::string err = Slurp(c.err);
@@ -277,7 +277,7 @@ TEST(CliRobust, SigtermStopsARenderWithAValidManifest) {
     EXPECT_EQ(ReadPng((out / manifest.substr(at + 1, 15)).string(), &img).message(), "");
   }
   EXPECT_GE(listed, 3);
-  EXPECT_FALSE(HasEntryContaining(out, ".tmp."));
+  EXPECT_FALSE(HasEntryContaining(out, ".tmp-"));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -506,7 +506,7 @@ TEST(Cli, InterruptLeavesAValidManifest) {
   EXPECT_GT(listed, 0);
   EXPECT_LT(listed, 601);  // it really stopped early
   for (const auto& e : fs::directory_iterator(dir / "out")) {
-    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();  // no partial file
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();  // no partial file
   }
   const CmdResult rest = Guidesim(args.substr(1) + " --resume");
   ASSERT_EQ(rest.status, 0) << rest.err;
@@ -539,7 +539,7 @@ TEST(Cli, FullDiskLeavesNoTruncatedFrame) {
   EXPECT_TRUE(fs::exists(mnt / "out"));
   std::error_code ec;  // (no throw if it is missing: the umount below must run)
   for (const auto& e : fs::directory_iterator(mnt / "out", ec)) {
-    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
     if (e.path().extension() != ".png") continue;
     ++pngs;
     Image img;

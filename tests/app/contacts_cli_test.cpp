@@ -99,7 +99,7 @@ TEST(ContactsCli, RefusedWithResumeOrOnTheTelemetryFile) {
   const CmdResult same = Guidesim("simulate " + scene.string() + " --csv " + (dir / "a.csv").string() +
                                   " --contacts-csv " + (dir / "a.csv").string());
   EXPECT_EQ(same.status, 2);
-  EXPECT_NE(same.err.find("--csv and --contacts-csv name the same file"), std::string::npos)
+  EXPECT_NE(same.err.find("--csv and --contacts-csv name one file"), std::string::npos)
       << same.err;
   const CmdResult resume = Guidesim("simulate " + scene.string() + " --cache " +
                                     (dir / "c.gsc").string() + " --resume --contacts-csv " +

@@ -162,11 +162,11 @@ TEST_F(ScriptCli, EventsCsvWithResumeOrOnAnotherOutputsFileIsAUsageError) {
   r = Guidesim("simulate " + ShellQuote(kRelay) + " -q --csv " + ShellQuote(events) +
                " --events-csv " + ShellQuote(events));
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("--events-csv and --csv name the same file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--csv and --events-csv name one file"), std::string::npos) << r.err;
   r = Guidesim("simulate " + ShellQuote(kRelay) + " -q --contacts-csv " + ShellQuote(events) +
                " --events-csv " + ShellQuote(events));
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("--events-csv and --contacts-csv name the same file"), std::string::npos)
+  EXPECT_NE(r.err.find("--contacts-csv and --events-csv name one file"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(events));
   EXPECT_FALSE(fs::exists(cache));
@@ -248,7 +248,7 @@ scripts:
   fs::create_directories(out);
   Child c;
   Spawn(&c, dir_, {"simulate", scene, "--events-csv", (out / "e.csv").string()});
-  ASSERT_TRUE(WaitFor([&] { return HasEntryContaining(out, ".tmp."); }));
+  ASSERT_TRUE(WaitFor([&] { return HasEntryContaining(out, ".tmp-"); }));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // past t = 0.01 s
   ::kill(c.pid, SIGINT);
   EXPECT_EQ(c.Wait(), 130);
