@@ -43,6 +43,8 @@ class Folder {
   std::string PathOf(const std::string& name) const;
   // Whether `name` is there (a link counts, even a dangling one).
   bool Exists(const std::string& name) const;
+  // Whether `name` is a folder in it (a link to one is not).
+  bool IsFolder(const std::string& name) const;
   // Whether `name` is a regular file in it (a link is not, whatever it points to).
   bool IsRegularFile(const std::string& name) const;
   // The names of its entries, sorted (no "." or ".."); empty if it cannot be read.

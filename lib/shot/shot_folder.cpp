@@ -128,7 +128,11 @@ Status CheckFramesHaveManifest(const Folder& folder, bool force) {
   bool listed = false;
   for (const std::string& name : folder.Names()) {
     std::int64_t frame = 0;
-    if (ParseFrameFileName(name, &frame)) frames.push_back(name);
+    // A file or a link of a frame's name (a folder of that name is no frame: a render fails
+    // on it at that frame).
+    if (ParseFrameFileName(name, &frame) && folder.Exists(name) && !folder.IsFolder(name)) {
+      frames.push_back(name);
+    }
     if (name == "manifest.json") listed = true;
   }
   if (frames.empty() || listed) return OkStatus();

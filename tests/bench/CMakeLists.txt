@@ -37,3 +37,6 @@ target_link_libraries(bench_shots PRIVATE benchmark::benchmark guidesim_render g
 add_executable(bench_sync bench_sync.cpp)
 target_link_libraries(bench_sync PRIVATE benchmark::benchmark guidesim_sim guidesim_warnings)
 target_include_directories(bench_sync PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+add_executable(bench_outputs bench_outputs.cpp)
+target_link_libraries(bench_outputs PRIVATE benchmark::benchmark guidesim_shot guidesim_warnings)
