@@ -192,11 +192,6 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   auto write_manifest = [&]() {
     return schedule.Write(manifest_folder, manifest_name, manifest);
   };
-  if (frames_to_folder && o.chunk) {
-    // A chunk's list is there before its first frame: a folder never holds frames that no
-    // list claims (CheckFramesHaveManifest), even while its chunks run.
-    if (Status s = write_manifest(); !s.ok()) return fail_clean(ShotExit::kFailure, s.message());
-  }
 
   VideoWriter video;
   if (!o.video.empty()) {
@@ -207,6 +202,12 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::Create(m, options, &renderer); !s.ok()) {
     return fail_clean(ShotExit::kFailure, s.message());
+  }
+  if (frames_to_folder && o.chunk) {
+    // A chunk's list is there before its first frame: a folder never holds frames that no
+    // list claims (CheckFramesHaveManifest), even while its chunks run. A chunk that writes
+    // no frame removes it again (below).
+    if (Status s = write_manifest(); !s.ok()) return fail_clean(ShotExit::kFailure, s.message());
   }
   OverlayBuilder overlay(m);
   OverlayData marks;
