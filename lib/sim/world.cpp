@@ -478,10 +478,15 @@ void World::Actuate(size_t i, int n) {
 }
 
 // Collision detection, once per timestep. Each body's margin covers how far its surface can
-// move in the step (|v| dt + |w| R dt, plus the step's gravity drift |g| dt^2 and 1 cm), so
-// the contacts found are speculative: points still apart within the margins become
-// non-penetration constraints that hold as soon as they would cross. This is what keeps a
-// fast body from tunnelling through a thin one, with no continuous detection.
+// move in the step, so the contacts found are speculative: points still apart within the
+// margins become non-penetration constraints that hold as soon as they would cross. This is
+// what keeps a fast body from tunnelling through a thin one, with no continuous detection
+// (docs/physics.md, "At the limits"). The margin is
+//   |v| dt + min(|w| dt, 2) R + |g| dt^2 + 1 cm:
+// the linear travel, then the rotation's: a point at r <= R from the centre of mass that
+// turns by an angle a moves by the chord 2 r sin(a / 2) <= min(a, 2) r, so however fast the
+// body spins, the rotation adds at most its diameter 2 R (before, |w| R dt grew to 153 m for a
+// box at 1e6 degrees/s); then the step's gravity drift and 1 cm.
 void World::DetectContacts() {
   PhaseTimer timer(profile_, Phase::kDetect);
   const double dt = compiled_.model.timestep;
@@ -491,9 +496,10 @@ void World::DetectContacts() {
     poses_[i].position = OriginPosition(i, b);
     poses_[i].rotation = b.q;
     query_.active[i] = b.active ? 1 : 0;
+    const double spin = std::min(b.w.norm(), 2.0 / dt);  // |w| dt <= 2
     query_.margins[i] = compiled_.info[i].is_static
                             ? 0.0
-                            : (b.v.norm() + b.w.norm() * compiled_.info[i].bounding_radius) * dt + drift;
+                            : (b.v.norm() + spin * compiled_.info[i].bounding_radius) * dt + drift;
     // A deformable body is its core to collision detection: its flesh is part of its margin.
     motion_margins_[i] = query_.margins[i];
     if (compiled_.flesh[i]) query_.margins[i] += compiled_.flesh[i]->flesh.thickness;
@@ -644,7 +650,17 @@ void World::ApplyForces() {
     const GuidanceState& g = state_.guidance[i];
     if (g.has_translation) b.v += h * b.inv_mass * g.force;
     if (g.has_rotation) b.w += h * (b.inv_inertia * g.torque);
+    ClampSpin(b);
   }
+}
+
+// |w| h <= kMaxRotation (Box2D v3 clamps the same way where it integrates velocities). The
+// direction is kept; only spin past the bound is taken off. Bodies that turn less are left
+// bit for bit alone.
+void World::ClampSpin(SolverBody& b) const {
+  const double max_w = kMaxRotation / h_;
+  const double w2 = b.w.squaredNorm();
+  if (w2 > max_w * max_w) b.w *= max_w / std::sqrt(w2);
 }
 
 // One sweep of the joints, then the contacts: with the bias that corrects position errors
@@ -665,6 +681,7 @@ void World::Integrate(bool constrained) {
     SolverBody& b = solver_bodies_[i];
     if (b.inv_mass == 0) continue;
     b.x += h_ * b.v;
+    ClampSpin(b);  // again: the solver's impulses may have spun the body past the bound
     IntegrateAngular(i, b);
     if (constrained) UpdateInverseInertia(i);
   }
@@ -675,7 +692,14 @@ void World::Integrate(bool constrained) {
 // body (McLachlan 1993; Touma & Wisdom 1994): the kinetic energy sum_i L_i^2 / (2 J_i) is split
 // into its three principal terms, each of which is an exact rotation about one principal axis,
 // composed as 1(h/2) 2(h/2) 3(h) 2(h/2) 1(h/2). Every sub-flow keeps the world angular momentum
-// exactly, and the energy error stays bounded at O(h^2) with no drift.
+// exactly, and the energy error stays bounded at O(h^2) with no drift -- while each sub-flow
+// turns the body little. A sub-flow about axis i turns it by L_i / J_i tau, and L_i can reach
+// |L| (the flows trade momentum between the axes). So when (|L| / J_min) h > kMaxRotation the
+// step is cut into m equal pieces with (|L| / J_min) h / m <= kSplitRotation. Uncut, a box of
+// 1 x 0.5 x 0.25 m turning 3.5 rad per substep (1e5 degrees/s at 2 ms) swung between 0.82 and
+// 3.2 times its energy; cut, 200 random box shapes at the kMaxRotation clamp kept it within
+// 0.7 % (docs/physics.md, "At the limits"). Slower bodies (all those of the shipped scenes)
+// take one piece: the step as before, bit for bit.
 void World::IntegrateAngular(size_t i, SolverBody& b) const {
   const RigidInfo& info = compiled_.info[i];
   if (info.isotropic) {
@@ -691,11 +715,19 @@ void World::IntegrateAngular(size_t i, SolverBody& b) const {
     world_from_principal = world_from_principal * r;
     L = r.conjugate() * L;
   };
-  rotate_about(0, 0.5 * h_);
-  rotate_about(1, 0.5 * h_);
-  rotate_about(2, h_);
-  rotate_about(1, 0.5 * h_);
-  rotate_about(0, 0.5 * h_);
+  const double fastest = L.norm() / J.minCoeff() * h_;  // rad over the substep, at most
+  const double want = std::ceil(fastest / kSplitRotation);  // (false for NaN: one piece)
+  const int pieces = fastest > kMaxRotation && want > 1
+                         ? static_cast<int>(std::min<double>(kMaxSplitPieces, want))
+                         : 1;
+  const double tau = h_ / pieces;
+  for (int k = 0; k < pieces; ++k) {
+    rotate_about(0, 0.5 * tau);
+    rotate_about(1, 0.5 * tau);
+    rotate_about(2, tau);
+    rotate_about(1, 0.5 * tau);
+    rotate_about(0, 0.5 * tau);
+  }
   world_from_principal.normalize();
   b.q = (world_from_principal * info.body_from_principal.conjugate()).normalized();
   b.w = world_from_principal * L.cwiseQuotient(J);

@@ -160,6 +160,22 @@ class World {
   // Bounds past which a body's motion is taken for a blow-up (unit: m/s, rad/s).
   static constexpr double kMaxSpeed = 1e6;
   static constexpr double kMaxAngularSpeed = 1e6;
+  // The most a body may turn in one substep (unit: rad): |w| h <= kMaxRotation, applied
+  // where velocities are integrated (ApplyForces, Integrate). It is Box2D v3's
+  // B2_MAX_ROTATION (0.25 pi per substep; Jolt's max angular velocity is the same idea):
+  // the contact solver takes a contact's lever arm as fixed over a substep and its velocity
+  // as linear in time, which says nothing about a point that turns by radians in one
+  // substep. At the default 2 ms substep the bound is 392.7 rad/s (22 500 degrees/s, 3750
+  // rpm). Spin above it is taken off once, at the first substep: that energy is lost.
+  static constexpr double kMaxRotation = 0.25 * kPi;
+  // A substep over which the fastest rate the body's angular momentum allows, |L| / J_min,
+  // would turn it by more than kMaxRotation has its free-rotation splitting cut into pieces
+  // of at most this (unit: rad), at most kMaxSplitPieces of them. See IntegrateAngular.
+  static constexpr double kSplitRotation = 0.3;
+  // The speed up to which nothing passes through a static wall (unit: m/s): the scene
+  // format's limit on a speed (limits::kMaxSpeed). docs/physics.md, "At the limits".
+  static constexpr double kMaxNoTunnelSpeed = limits::kMaxSpeed;
+  static constexpr int kMaxSplitPieces = 512;
 
   // The contacts found at the start of the last timestep (world points and normals): found
   // again from the poses every timestep, so not state (empty in a World made from a State
@@ -238,6 +254,7 @@ class World {
   Vec3 GuidedPosition(size_t i) const;
   Mat3 WorldInertia(size_t i) const;
   void IntegrateAngular(size_t i, SolverBody& b) const;
+  void ClampSpin(SolverBody& b) const;
   void LoadSolverBodies();
   void UpdateInverseInertia(size_t i);
   void StoreSolverBodies();
