@@ -40,6 +40,7 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
     s.ca_local = A.q.conjugate() * (s.ra - c.round_a * s.n);
     s.cb_local = B.q.conjugate() * (s.rb + c.round_b * s.n);
     s.round = c.round_a + c.round_b;
+    s.round_a = c.round_a;
     s.normal_mass = EffectiveMass(A, s.ra, B, s.rb, s.n);
     s.tangent_mass1 = EffectiveMass(A, s.ra, B, s.rb, s.t1);
     s.tangent_mass2 = EffectiveMass(A, s.ra, B, s.rb, s.t2);
@@ -78,17 +79,42 @@ void ContactSolver::WarmStart(std::vector<SolverBody>* bodies) const {
   }
 }
 
+// The lever arms are fixed for the timestep (Box2D v3's fixed anchors): the velocity of the
+// material point is taken at the arm it had at the start. That stops being the point's once a
+// body turns far within the timestep (at the kMaxRotation bound a body turns 2.5 times in 10
+// substeps): the velocity read there is another point's (a cube spun at the bound over the
+// floor about an oblique axis was first pushed with its corners 0.21 m up; following the
+// turn, 0.08 m). So once an arm has turned by more than about 41 degrees
+// (|r - r0|^2 > r0^2 / 2) from where it was, the contact's arms and effective masses move to
+// the material points' current places. Bodies that turn less in a timestep (under about
+// 36 rad/s at dt = 0.02 s) keep the fixed arms.
+void ContactSolver::FollowTurn(SolverContact& c, const SolverBody& A, const SolverBody& B) const {
+  const Vec3 ra = A.q * c.ca_local + c.round_a * c.n;
+  const Vec3 rb = B.q * c.cb_local - (c.round - c.round_a) * c.n;
+  if ((ra - c.ra).squaredNorm() <= 0.5 * c.ra.squaredNorm() &&
+      (rb - c.rb).squaredNorm() <= 0.5 * c.rb.squaredNorm()) {
+    return;
+  }
+  c.ra = ra;
+  c.rb = rb;
+  c.normal_mass = EffectiveMass(A, c.ra, B, c.rb, c.n);
+  c.tangent_mass1 = EffectiveMass(A, c.ra, B, c.rb, c.t1);
+  c.tangent_mass2 = EffectiveMass(A, c.ra, B, c.rb, c.t2);
+}
+
 void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
   for (SolverContact& c : contacts_) {
     const Softness& soft = c.soft;
     SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
+    FollowTurn(c, A, B);
     // Current separation of the two material points along the normal.
     const double s = c.n.dot((B.x + B.q * c.cb_local) - (A.x + A.q * c.ca_local)) - c.round;
     double bias = 0, mass_scale = 1, impulse_scale = 0;
+    const bool soft_row = s <= 0 && use_bias;
     if (s > 0) {
       bias = s / h;  // speculative: the gap may close within this substep, no more
-    } else if (use_bias) {
+    } else if (soft_row) {
       bias = std::max(soft.bias_rate * s, -settings_.max_push_speed);
       mass_scale = soft.mass_scale;
       impulse_scale = soft.impulse_scale;
@@ -96,7 +122,15 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
     // Non-penetration: the normal impulse stays >= 0 (it pushes, never pulls).
     const double vn = c.n.dot(RelativeVelocity(A, c.ra, B, c.rb));
     const double dn = -c.normal_mass * mass_scale * (vn + bias) - impulse_scale * c.lambda_n;
-    const double new_n = std::max(c.lambda_n + dn, 0.0);
+    double new_n = std::max(c.lambda_n + dn, 0.0);
+    if (soft_row) {
+      // The rigid floor under the spring: vn >= -max(s + max_overlap, 0) / h, so the overlap
+      // grows to max_overlap at most (an overlap already deeper only may not grow; the spring
+      // pushes it out). It binds only under loads that would sink the spring that far, so
+      // ordinary contacts take the spring's impulse, bit for bit.
+      const double floor_bias = std::max(s + settings_.max_overlap, 0.0) / h;
+      new_n = std::max(new_n, c.lambda_n - c.normal_mass * (vn + floor_bias));
+    }
     const double applied_n = new_n - c.lambda_n;
     if (c.lambda_n == 0 && new_n > 0 && c.max_lambda_n == 0) {
       c.approach_speed = vn;  // the first substep that pushes: the impact's speed

@@ -10,7 +10,8 @@
 //   WarmStart    re-apply the accumulated impulses
 //   Solve        normal: a soft constraint that pushes out penetration (a spring of the
 //                contact's hertz and damping ratio, by default kContactHertz critically
-//                over-damped) and lets speculative contacts close exactly their gap;
+//                over-damped), never yielding past max_overlap, and lets speculative
+//                contacts close exactly their gap;
 //                friction: Coulomb, |lambda_t| <= mu lambda_n
 //   (positions are integrated by the world)
 //   Solve again  without the push-out bias (the relax sweep), so it adds no energy
@@ -56,8 +57,10 @@ struct SolverContact {
   Vec3 ca_local{0, 0, 0};
   Vec3 cb_local{0, 0, 0};
   double round = 0;                // round_a + round_b of the contact (m)
+  double round_a = 0;              // a's part of it (m)
   Vec3 ra{0, 0, 0}, rb{0, 0, 0};   // contact points from each centre of mass, world, at the
-                                   // timestep start: where the impulses act (m)
+                                   // timestep start (or once a body has turned far from it,
+                                   // FollowTurn): where the impulses act (m)
   double normal_mass = 0;          // 1 / (w_a + w_b) along n (unit: kg)
   double tangent_mass1 = 0, tangent_mass2 = 0;
   double friction = 0.5;           // the pair's combined coefficient (geometric mean)
@@ -72,6 +75,15 @@ struct SolverContact {
 struct ContactSolverSettings {
   ContactSoftness softness;        // of every contact not given its own (60 Hz, ratio 10)
   double max_push_speed = 3;       // fastest push-out of an overlap (unit: m/s)
+  // Deepest overlap the push-out spring may yield to under load (unit: m). The spring sinks
+  // by a / (2 pi hertz)^2 under an acceleration a (0.07 mm per g at 60 Hz), so a body pressed
+  // hard enough (a guided one at a wall: a ~ 1.8 v / dt when stopped) would sink without
+  // bound, and past the wall's middle the normal flips and it passes through (a ball guided
+  // at 450 m/s sank 0.29 m). Under the spring, a rigid row keeps s + h vn >= -max_overlap:
+  // the overlap never grows past this within a substep, whatever the load. 3 cm: above the
+  // deepest overlap of the shipped scenes (2.5 cm, a heavy ball on the bird), which run as
+  // before; nothing thicker than about 2 x 3 cm is passed through.
+  double max_overlap = 0.03;
   double restitution_threshold = 0.5;  // slower impacts do not bounce (unit: m/s)
 };
 
@@ -100,6 +112,8 @@ class ContactSolver {
   const std::vector<SolverContact>& contacts() const { return contacts_; }
 
  private:
+  void FollowTurn(SolverContact& c, const SolverBody& A, const SolverBody& B) const;
+
   ContactSolverSettings settings_;
   std::vector<SolverContact> contacts_;  // this timestep's (scratch: rebuilt by Prepare)
 };
