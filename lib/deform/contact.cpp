@@ -412,6 +412,34 @@ int RadialKinks(const Core& c, const Vec3& P0, const Vec3& U, double end, double
   return n;
 }
 
+// A ray may pass through a rounded core (ball, capsule) where the core reaches past the
+// piece's plane: delta is T inside it and T + r - sqrt(Q) outside, so the core's surface
+// sqrt(Q) = r is a kink of the radial integrand too. Splits the pieces cuts[0..nk+1] there
+// (at most two roots a piece); returns the new count of inner cuts.
+int CoreEntryKinks(const Core& c, const Vec3& P0, const Vec3& U, double* cuts, int nk) {
+  if (c.kind != Core::Kind::kBall && c.kind != Core::Kind::kCapsule) return nk;
+  std::array<double, 16> out;
+  int n = 0;
+  out[n++] = cuts[0];
+  for (int piece = 0; piece <= nk; ++piece) {
+    const double r0 = cuts[piece], r1 = cuts[piece + 1];
+    if (r1 > r0) {
+      double A, B, C, r;
+      QuadraticOf(c, P0, U, 0.5 * (r0 + r1), &A, &B, &C, &r);
+      const double disc = B * B - A * (C - r * r);
+      if (A > 0 && disc > 0) {
+        const double sq = std::sqrt(disc);
+        for (const double root : {(-B - sq) / A, (-B + sq) / A}) {
+          if (root > r0 + 1e-12 * r1 && root < r1 * (1 - 1e-12) && n < 14) out[n++] = root;
+        }
+      }
+    }
+    if (n < 15) out[n++] = r1;
+  }
+  for (int i = 0; i < n; ++i) cuts[i] = out[i];
+  return n - 2;
+}
+
 struct PlanarJob {
   Body a;
   const Motion* mb;
@@ -440,10 +468,11 @@ void PlanarRay(const PlanarJob& job, const Vec3& c, const Vec3& u, double end, d
   const Mat3 Rt = job.a.m->rotation.transpose();
   const Vec3 P0 = job.a.m->ToBody(c);
   const Vec3 U = Rt * u;
-  std::array<double, 10> cuts;
+  std::array<double, 16> cuts;
   cuts[0] = 0;
-  const int nk = RadialKinks(f.core, P0, U, end, cuts.data() + 1);
+  int nk = RadialKinks(f.core, P0, U, end, cuts.data() + 1);
   cuts[nk + 1] = end;
+  nk = CoreEntryKinks(f.core, P0, U, cuts.data(), nk);
   const GaussRule& g = Gauss(kRadialPoints);
   const GaussRule& g3 = Gauss(3);
   const GaussRule& g_foot = Gauss(kFootRadialPoints);
@@ -829,11 +858,25 @@ void ClipHalfPlane(const std::vector<Vec3>& in, const Vec3& m, double c, double 
 // foot of that cell's feature.
 void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, double offset,
                  const std::vector<Vec3>* polygon, Acc* acc) {
+  // S is the piece's part inside the flesh, whatever the core does with the piece's plane: a
+  // core reaching past it (a ball pressed on a box edge: below the top face's plane and beyond
+  // the side face's) leaves both faces' parts near the edge in the flesh. Where the plane
+  // passes through the core, delta = T (the core's rigid contact carries the rest).
   const double T = a.f->thickness;
   const Vec3 s = a.SupportMin(n);
-  const double h = n.dot(s) - offset;
-  if (!(h > 0) || !(h < T)) return;  // core behind the plane (the core contact's), or no contact
-  const Vec3 foot = s - h * n;
+  const double h = n.dot(s) - offset;          // the core's lowest level over the plane
+  if (!(h < T)) return;                        // the plane is beyond the flesh
+  Vec3 foot = s - h * n;                       // the plane's point nearest the core
+  double foot_depth = std::min(T, T - h);
+  if (!(h > 0)) {
+    const Vec3 s_far = a.SupportMin(-n);
+    const double h_far = n.dot(s_far) - offset;  // the core's highest level over the plane
+    if (!(h_far > -T)) return;                   // the core is deeper behind it than T
+    if (h_far < 0) {                             // wholly behind: the nearest point is s_far's
+      foot = s_far - h_far * n;
+      foot_depth = T + h_far;
+    }
+  }
   auto project = [&](const Vec3& p) { return Vec3(p - (n.dot(p) - offset) * n); };
   Scratch& sc = GetScratch();
   std::vector<Vec3>& base = sc.base;
@@ -855,7 +898,7 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
       const Vec3 eo = (base[(i + 1) % nb] - base[i]).cross(n);
       inside = eo.dot(foot - base[i]) <= 1e-12 * reach * eo.norm();
     }
-    if (inside) acc->Depth(foot, T - h);
+    if (inside) acc->Depth(foot, foot_depth);
   }
   // The kink planes that cut the piece's plane.
   const Core& core = a.f->core;

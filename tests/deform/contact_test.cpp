@@ -565,12 +565,20 @@ TEST(DeformContact, DegenerateInputsGiveNoNaN) {
     EXPECT_TRUE(AllFinite(p)) << d;
     EXPECT_LE(p.normal_force, SpherePlaneForce(kK, kR, d) * (1 + 1e-3)) << d;
   }
-  // Compression T: the core on the plane (the rigid core contact's), and past it.
-  for (double y : {kR - kT, kR - kT - 0.01, 0.0, -1.0}) {
+  // Compression T: the core on the plane, and past it: S is still the plane's part inside the
+  // flesh (delta = T where the plane passes through the core, whose rigid contact carries the
+  // rest), so the force goes on from the closed form at d = T (edge_test.cpp checks the closed
+  // form past it); a ball wholly behind the plane by more than its flesh has no S.
+  for (double y : {kR - kT, kR - kT - 0.01, 0.0}) {
     p = OnPieces(ball, At(Vec3(0, y, 0)), floor, Vec3::UnitY());
     EXPECT_TRUE(AllFinite(p)) << y;
-    EXPECT_FALSE(p.touching) << y;
+    EXPECT_TRUE(p.touching) << y;
+    EXPECT_GE(p.normal_force, SpherePlaneForce(kK, kR, kT) * (1 - 1e-12)) << y;
+    EXPECT_LE(p.depth_a, kT) << y;
   }
+  p = OnPieces(ball, At(Vec3(0, -1.0, 0)), floor, Vec3::UnitY());
+  EXPECT_TRUE(AllFinite(p));
+  EXPECT_FALSE(p.touching);
   // A point core (R = T) resting on the plane.
   p = OnPieces(Ball(kT, kT, kK), At(Vec3(0, kT - 0.02, 0)), floor, Vec3::UnitY());
   EXPECT_TRUE(p.touching);
