@@ -587,8 +587,14 @@ double ExitK(const Body& a, const Vec3& c, const Vec3& u, double hi) {
 
 // One convex cell of the piece (its corners projected on the plane, counter-clockwise about n):
 // the region K = {dist < T} inside it, in polar coordinates about a centre c in it.
+// A disk in a piece's plane (a rigid cylinder's cap): the region is also clipped to it.
+struct Disk {
+  Vec3 centre{0, 0, 0};
+  double radius = 0;             // (unit: m)
+};
+
 void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, double offset,
-                const Vec3& foot, const std::vector<Vec3>& cell, Acc* acc) {
+                const Vec3& foot, const std::vector<Vec3>& cell, const Disk* disk, Acc* acc) {
   const double T = a.f->thickness;
   auto project = [&](const Vec3& p) { return Vec3(p - (n.dot(p) - offset) * n); };
   auto dist = [&](const Vec3& p) { return T - a.Depth(p); };
@@ -612,7 +618,7 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
     for (const Vec3& v : corners) centroid += v;
     centroid /= nv;
     const double g0 = sc.corner_g[0];
-    bool flat = g0 < T && std::abs(dist(centroid) - g0) <= 1e-12 * scale;
+    bool flat = !disk && g0 < T && std::abs(dist(centroid) - g0) <= 1e-12 * scale;
     for (int i = 1; i < nv && flat; ++i) flat = std::abs(sc.corner_g[i] - g0) <= 1e-12 * scale;
     if (flat) {
       const PlanarJob job{a, &mb, beta, n, acc};
@@ -628,7 +634,11 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
       return;
     }
   }
+  auto in_disk = [&](const Vec3& p) {
+    return !disk || (p - disk->centre).squaredNorm() <= disk->radius * disk->radius * (1 + 1e-12);
+  };
   auto inside_polygon = [&](const Vec3& p) {
+    if (!in_disk(p)) return false;
     for (int i = 0; i < nv; ++i)
       if (sc.edge_out[i].dot(p - corners[i]) > 1e-12 * scale * sc.edge_out[i].norm())
         return false;
@@ -696,14 +706,75 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
   // K's corners: the cell's corners inside K, and the crossings of its edges with K's rim.
   for (int i = 0; i < nv; ++i) {
     const int j = (i + 1) % nv;
-    if (sc.corner_g[i] < T) sc.breaks.push_back(corners[i]);
+    if (sc.corner_g[i] < T && in_disk(corners[i])) sc.breaks.push_back(corners[i]);
+    const size_t first = sc.breaks.size();
     crossings(corners[i], corners[j], sc.corner_g[i], sc.corner_g[j], &sc.breaks);
+    if (disk) {
+      // Only the rim crossings inside the disk, and the edge's crossings with the disk's
+      // circle inside K.
+      size_t kept = first;
+      for (size_t q = first; q < sc.breaks.size(); ++q)
+        if (in_disk(sc.breaks[q])) sc.breaks[kept++] = sc.breaks[q];
+      sc.breaks.resize(kept);
+      const Vec3 e = corners[j] - corners[i];
+      const Vec3 w = corners[i] - disk->centre;
+      const double qa = e.squaredNorm(), qb = w.dot(e), qc = w.squaredNorm() - disk->radius * disk->radius;
+      const double disc = qb * qb - qa * qc;
+      if (qa > 0 && disc > 0) {
+        const double sq = std::sqrt(disc);
+        for (const double t : {(-qb - sq) / qa, (-qb + sq) / qa}) {
+          if (t > 0 && t < 1 && dist(corners[i] + t * e) < T) sc.breaks.push_back(corners[i] + t * e);
+        }
+      }
+    }
+  }
+  bool circle_cut = false;  // the disk's circle crosses K's rim
+  if (disk) {
+    // The circle's crossings with K's rim inside the cell: from the circle's point nearest the
+    // foot (its deepest, for a ball core; the core distance grows from it both ways round),
+    // bisection each way for the exit from K (a fixed count).
+    Vec3 d1, d2;
+    Tangents(n, &d1, &d2);
+    auto on_circle = [&](double phi) {
+      return Vec3(disk->centre + disk->radius * (std::cos(phi) * d1 + std::sin(phi) * d2));
+    };
+    const Vec3 to = foot - disk->centre;
+    const double phi0 = std::atan2(to.dot(d2), to.dot(d1));
+    if (dist(on_circle(phi0)) < T && !(dist(on_circle(phi0 + kPi)) < T)) {
+      for (const double way : {1.0, -1.0}) {
+        double in = 0, out = kPi;
+        for (int it = 0; it < 60; ++it) {
+          const double m = 0.5 * (in + out);
+          if (dist(on_circle(phi0 + way * m)) < T) in = m; else out = m;
+        }
+        const Vec3 x = on_circle(phi0 + way * 0.5 * (in + out));
+        bool in_cell = true;
+        for (int i = 0; i < nv && in_cell; ++i)
+          in_cell = sc.edge_out[i].dot(x - corners[i]) <= 1e-12 * scale * sc.edge_out[i].norm();
+        if (in_cell) sc.breaks.push_back(x);
+        circle_cut = true;
+      }
+    }
   }
   // The centre: the cell's point nearest the foot (K's deepest point), when in K: the foot of
   // the cell's core feature, so the radial integrals take their exact form. Else the mean of
   // K's corners (inside the convex region's closure).
   Vec3 c = foot;
-  if (!inside_polygon(foot)) {
+  if (disk && (circle_cut || !in_disk(foot))) {
+    // Inside the region, so that every ray sees one arc (the circle's or K's rim): halfway
+    // between the region's point nearest the foot and the mean of the region's corners (the
+    // disk's centre when the circle does not cross K's rim).
+    const Vec3 near = in_disk(foot) ? foot
+                                    : Vec3(disk->centre + disk->radius * (foot - disk->centre).normalized());
+    if (sc.breaks.empty()) {
+      c = disk->centre;
+    } else {
+      Vec3 mean = Vec3::Zero();
+      for (const Vec3& b : sc.breaks) mean += b;
+      c = 0.5 * (near + mean / static_cast<double>(sc.breaks.size()));
+    }
+    if (!inside_polygon(c)) c = Vec3::Constant(kInf);
+  } else if (!inside_polygon(foot)) {
     double best = kInf;
     for (int i = 0; i < nv; ++i) {
       const Vec3& v0 = corners[i];
@@ -718,7 +789,7 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
       }
     }
   }
-  if (!(dist(c) < T)) {
+  if (!in_disk(c) || !(dist(c) < T)) {
     if (sc.breaks.empty()) return;
     c = Vec3::Zero();
     for (const Vec3& b : sc.breaks) c += b;
@@ -738,6 +809,11 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
     for (int i = 0; i < nv; ++i) {
       const double mu = sc.edge_out[i].dot(u);
       if (mu > 0) end = std::min(end, std::max(0.0, sc.edge_out[i].dot(corners[i] - c)) / mu);
+    }
+    if (disk) {  // the circle's exit (c is in the disk)
+      const Vec3 w = c - disk->centre;
+      const double b = u.dot(w), disc = b * b - (w.squaredNorm() - disk->radius * disk->radius);
+      end = std::min(end, disc > 0 ? std::max(0.0, -b + std::sqrt(disc)) : 0.0);
     }
     if (!(end > 0)) return 0.0;
     if (end < hi && dist(c + end * u) < T) return end;  // the cell's edge comes first
@@ -857,7 +933,7 @@ void ClipHalfPlane(const std::vector<Vec3>& in, const Vec3& m, double c, double 
 // into cells: in each the rim is smooth and the depth has one closed form, integrated about the
 // foot of that cell's feature.
 void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, double offset,
-                 const std::vector<Vec3>* polygon, Acc* acc) {
+                 const std::vector<Vec3>* polygon, Acc* acc, const Disk* disk = nullptr) {
   // S is the piece's part inside the flesh, whatever the core does with the piece's plane: a
   // core reaching past it (a ball pressed on a box edge: below the top face's plane and beyond
   // the side face's) leaves both faces' parts near the edge in the flesh. Where the plane
@@ -882,7 +958,14 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
   std::vector<Vec3>& base = sc.base;
   base.clear();
   const double reach = a.Bound() + (a.m->origin - foot).norm();
-  if (polygon) {
+  if (disk) {
+    if (!((disk->centre - foot).norm() < disk->radius + a.Bound())) return;
+    Vec3 t1, t2;
+    Tangents(n, &t1, &t2);
+    const double r = disk->radius;
+    base = {disk->centre + r * (-t1 - t2), disk->centre + r * (t1 - t2),
+            disk->centre + r * (t1 + t2), disk->centre + r * (-t1 + t2)};
+  } else if (polygon) {
     if (polygon->size() < 3) return;
     for (const Vec3& v : *polygon) base.push_back(project(v));
   } else {
@@ -898,6 +981,7 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
       const Vec3 eo = (base[(i + 1) % nb] - base[i]).cross(n);
       inside = eo.dot(foot - base[i]) <= 1e-12 * reach * eo.norm();
     }
+    if (disk) inside = inside && (foot - disk->centre).norm() <= disk->radius;
     if (inside) acc->Depth(foot, foot_depth);
   }
   // The kink planes that cut the piece's plane.
@@ -950,7 +1034,7 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
       area2 += sc.cell_a[i].cross(sc.cell_a[(i + 1) % sc.cell_a.size()]);
     if (!(std::abs(area2.dot(n)) > 1e-20 * reach * reach)) continue;
     sc.cell = sc.cell_a;
-    PlanarCell(a, mb, beta, n, offset, foot, sc.cell, acc);
+    PlanarCell(a, mb, beta, n, offset, foot, sc.cell, disk, acc);
   }
 }
 
@@ -962,6 +1046,9 @@ struct GraphPartner {
   const Body* b = nullptr;            // deformable partner
   const SurfacePiece* piece = nullptr;  // rigid curved piece
   double ka = 0, kb = 0;
+  // A rigid cylinder's side alone (its caps are planar pieces of their own): the distance to
+  // the infinite cylinder, S's points limited to |y| <= half_length (local).
+  bool side_only = false;
 
   // h at P and its gradient; delta_a (and its gradient), delta_b.
   double Eval(const Body& a, const Vec3& P, Vec3* gh, double* da, Vec3* gda, double* db,
@@ -1003,7 +1090,10 @@ struct GraphPartner {
         const Vec3 er = rad > 0 ? Vec3(q.x() / rad, 0, q.z() / rad) : Vec3::UnitX();
         const Vec3 ey(0, q.y() >= 0 ? 1 : -1, 0);
         const double dx = rad - s.radius, dy = std::abs(q.y()) - s.half_length;
-        if (dx > 0 && dy > 0) {
+        if (side_only) {
+          gl = er;
+          phi = dx;
+        } else if (dx > 0 && dy > 0) {
           const double r = std::hypot(dx, dy);
           gl = (dx * er + dy * ey) / r;
           phi = r;
@@ -1221,6 +1311,16 @@ void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, dou
     s_rim = s_warm;
   }
   if (!(rmax > 0)) return;
+  if (j.partner.side_only) {
+    // The side ends at |y| = half_length: along e (perpendicular to the axis) y is constant,
+    // so over the ray it is linear in rho.
+    const SurfacePiece& piece = *j.partner.piece;
+    const Vec3 axis = piece.rotation.col(1);
+    const double y0 = axis.dot(j.x0 - piece.centre), uy = axis.dot(u);
+    if (uy > 0) rmax = std::min(rmax, (piece.half_length - y0) / uy);
+    if (uy < 0) rmax = std::min(rmax, (-piece.half_length - y0) / uy);
+    if (!(rmax > 0)) return;
+  }
   // Radially: rho = sqrt(u^2 - H^2), u = H + (u1 - H) s^2 (s in [0, 1]), H the centre's
   // distance to a's skeleton: for a ball's S on a plane delta_a = T + r - u, so the static
   // force is a polynomial in s (exact), and the moments (P is linear in rho) are smooth in s.
@@ -1282,6 +1382,10 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
   j.s_hi = e.dot(pa - mid);
   j.s_lo = e.dot(pb - mid);
   if (partner.b && !(j.s_hi > j.s_lo)) return;  // the cores overlap along e
+  // A rigid piece: S may lie beyond a's core support plane (the core reaching past the piece's
+  // own support plane, beside a cylinder's rim): search each line up to the piece's support
+  // level too, where every point is outside the piece.
+  if (!partner.b) j.s_hi = std::max(j.s_hi, j.s_lo);
   if (partner.b) {
     // S may lie inside a core once that flesh is crushed (Body::Depth's `extend`): up to the
     // other flesh's thickness into it, and no deeper than half the core (past which the
@@ -1295,7 +1399,18 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
     j.s_hi = hi;
   }
   // The centre line: the candidate whose S point is deepest.
-  const Vec3 cand[3] = {mid, on_plane(pa), on_plane(pb)};
+  Vec3 cand[3] = {mid, on_plane(pa), on_plane(pb)};
+  // A cylinder's side: the candidates on it (axial coordinates within the half length).
+  auto onto_side = [&](const Vec3& x, double* axial = nullptr) {
+    const SurfacePiece& piece = *partner.piece;
+    const Vec3 axis = piece.rotation.col(1);
+    const double y = axis.dot(x - piece.centre);
+    const double yc = std::clamp(y, -piece.half_length, piece.half_length);
+    if (axial) *axial = yc;
+    return Vec3(x - (y - yc) * axis);
+  };
+  if (partner.side_only)
+    for (Vec3& x : cand) x = onto_side(x);
   SPoint sps[3];
   double best = 0;
   int best_k = -1;
@@ -1317,8 +1432,70 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
     const int prefer = b_smaller ? 2 : 1;
     if (sps[prefer].ok && sps[prefer].da >= best - tie) best_k = prefer;
   }
-  const SPoint best_sp = sps[best_k];
+  SPoint best_sp = sps[best_k];
   j.x0 = on_plane(best_sp.P);
+  bool end_cut = false;   // a cylinder's side whose end cuts S: S's corners there
+  Vec3 corners[2];
+  if (partner.side_only) {
+    // The centre on the side. Where the side's nearer end cuts S (a rim inside the flesh), S
+    // has two corners on the end line: found by bisection on delta_a along it (a fixed count),
+    // the rays then go in two sectors between them. A centre on the end itself moves off it
+    // to the middle of S's axial extent through it.
+    const SurfacePiece& piece = *partner.piece;
+    const Vec3 axis = piece.rotation.col(1);
+    const double L = piece.half_length;
+    double yc = 0;
+    j.x0 = onto_side(j.x0, &yc);
+    best_sp = LinePoint(j, j.x0, best_sp.s);
+    if (!best_sp.ok || !(best_sp.da > 0)) return;
+    const bool on_end = std::abs(yc) >= L * (1 - 1e-12);
+    const double end_y = yc >= 0 ? L : -L;
+    const Vec3 base = j.x0 + (end_y - yc) * axis;
+    double s_warm = best_sp.s;
+    auto inside = [&](const Vec3& x) {
+      const SPoint sp = LinePoint(j, x, s_warm);
+      if (sp.ok) s_warm = sp.s;
+      return sp.ok && sp.da > 0;
+    };
+    if (on_end || inside(base)) {
+      const Vec3 t = axis.cross(e).normalized();
+      const double reach = a.Bound() + (a.m->origin - base).norm();
+      int found = 0;
+      for (const double side : {1.0, -1.0}) {
+        double w_in = 0, w_out = reach;
+        s_warm = best_sp.s;
+        if (inside(base + side * w_out * t)) break;
+        for (int it = 0; it < 50; ++it) {
+          const double m = 0.5 * (w_in + w_out);
+          if (inside(base + side * m * t)) w_in = m; else w_out = m;
+        }
+        corners[found++] = base + side * 0.5 * (w_in + w_out) * t;
+      }
+      end_cut = found == 2;
+      if (on_end) {
+        const double inward = end_y > 0 ? -1.0 : 1.0;
+        double in = 0, out = 2 * L;
+        s_warm = best_sp.s;
+        if (inside(base + inward * out * axis)) {
+          in = out;
+        } else {
+          for (int it = 0; it < 40; ++it) {
+            const double m = 0.5 * (in + out);
+            if (inside(base + inward * m * axis)) in = m; else out = m;
+          }
+        }
+        j.x0 = base + inward * 0.5 * in * axis;
+        const SPoint moved = LinePoint(j, j.x0, best_sp.s);
+        if (moved.ok && moved.da > 0) {
+          acc->Depth(best_sp.P, best_sp.da);  // the deepest point, on the end
+          best_sp = moved;
+        } else {
+          j.x0 = base;
+          end_cut = false;
+        }
+      }
+    }
+  }
   acc->Depth(best_sp.P, best_sp.da, std::max(0.0, best_sp.db));
   {
     // Rounded cores (ball, capsule) on both sides: the substitution's length, the same for
@@ -1336,6 +1513,28 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
   const double bound = std::min(a.Bound() + (a.m->origin - j.x0 - e.dot(a.m->origin - j.x0) * e).norm(),
                                 partner.Bound(j.x0, e));
   RayWarm warm;
+  if (end_cut) {
+    // Two sectors between S's corners on the side's end: the end line's and S's rim's, each
+    // smooth, Gauss in angle (as many angles a turn as the uniform grid, at least 6 a sector).
+    double th[2];
+    for (int q = 0; q < 2; ++q) {
+      const Vec3 d = corners[q] - j.x0;
+      th[q] = std::atan2(d.dot(j.t2), d.dot(j.t1));
+    }
+    if (th[1] < th[0]) std::swap(th[0], th[1]);
+    const double spans[2][2] = {{th[0], th[1]}, {th[1], th[0] + 2 * kPi}};
+    for (const auto& sector : spans) {
+      const double span = sector[1] - sector[0];
+      const int want = static_cast<int>(std::ceil(kUniformAngles * span / (2 * kPi)));
+      const GaussRule& g = Gauss(std::max(6, want));
+      for (int k = 0; k < g.n; ++k) {
+        const double a_th = sector[0] + span * g.x[k];
+        const Vec3 u = std::cos(a_th) * j.t1 + std::sin(a_th) * j.t2;
+        GraphRay(j, u, bound, &warm, span * g.w[k], acc, best_sp.s);
+      }
+    }
+    return;
+  }
   for (int k = 0; k < kUniformAngles; ++k) {
     const double th = 2 * kPi * (k + 0.5) / kUniformAngles;
     const Vec3 u = std::cos(th) * j.t1 + std::sin(th) * j.t2;
@@ -1382,6 +1581,27 @@ Patch PairPatch(const Flesh& a, const Motion& ma, const Partner& b, const Vec3& 
         case SurfacePiece::Kind::kPolygon:
           PlanarPiece(body_a, b.motion, a.damping, s.normal, s.offset, &s.polygon, &acc);
           break;
+        case SurfacePiece::Kind::kCylinder: {
+          // A rim is two surfaces meeting at a right angle: each cap is a planar piece (a disk),
+          // the side a graph over the plane through the axis perpendicular to the radial
+          // direction towards a (no single direction sees both the cap and the side).
+          const Vec3 axis = s.rotation.col(1);
+          for (const double side : {1.0, -1.0}) {
+            const Disk cap{s.centre + side * s.half_length * axis, s.radius};
+            PlanarPiece(body_a, b.motion, a.damping, side * axis, side * axis.dot(cap.centre),
+                        nullptr, &acc, &cap);
+          }
+          Vec3 radial = ma.origin - s.centre;
+          radial -= axis.dot(radial) * axis;
+          const double rn = radial.norm();
+          if (!(rn > 1e-12 * (s.radius + s.half_length))) break;  // a's core on the axis
+          GraphPartner gp;
+          gp.piece = &s;
+          gp.ka = a.stiffness;
+          gp.side_only = true;
+          GraphPatch(body_a, gp, b.motion, a.damping, radial / rn, &acc);
+          break;
+        }
         default: {
           GraphPartner gp;
           gp.piece = &s;
