@@ -1265,7 +1265,27 @@ struct RayWarm {
 void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, double wtheta,
               Acc* acc, double s0) {
   double rmax = -1, s_rim = 0;
-  if (warm->have) {
+  double end_limit = kInf;  // a cylinder's side: where the ray reaches the side's end
+  if (j.partner.side_only) {
+    // The side ends at |y| = half_length: along e (perpendicular to the axis) y is constant,
+    // so over the ray it is linear in rho. A ray whose end point is still in the flesh ends
+    // there (no rim search).
+    const SurfacePiece& piece = *j.partner.piece;
+    const Vec3 axis = piece.rotation.col(1);
+    const double y0 = axis.dot(j.x0 - piece.centre), uy = axis.dot(u);
+    if (uy > 0) end_limit = (piece.half_length - y0) / uy;
+    if (uy < 0) end_limit = (-piece.half_length - y0) / uy;
+    if (!(end_limit > 0)) return;
+    if (end_limit < bound) {
+      const double guess = warm->have ? warm->s : s0;
+      const SPoint sp = LinePoint(j, j.x0 + end_limit * u, guess);
+      if (sp.ok && sp.da > 0) {
+        rmax = end_limit;
+        s_rim = sp.s;
+      }
+    }
+  }
+  if (!(rmax > 0) && warm->have) {
     double r = warm->rho, t = warm->s;
     if (RimNewton(j, u, bound, &r, &t)) {
       // Accept only a rim the line search agrees with (delta_a changes sign there).
@@ -1310,17 +1330,8 @@ void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, dou
     }
     s_rim = s_warm;
   }
+  rmax = std::min(rmax, end_limit);
   if (!(rmax > 0)) return;
-  if (j.partner.side_only) {
-    // The side ends at |y| = half_length: along e (perpendicular to the axis) y is constant,
-    // so over the ray it is linear in rho.
-    const SurfacePiece& piece = *j.partner.piece;
-    const Vec3 axis = piece.rotation.col(1);
-    const double y0 = axis.dot(j.x0 - piece.centre), uy = axis.dot(u);
-    if (uy > 0) rmax = std::min(rmax, (piece.half_length - y0) / uy);
-    if (uy < 0) rmax = std::min(rmax, (-piece.half_length - y0) / uy);
-    if (!(rmax > 0)) return;
-  }
   // Radially: rho = sqrt(u^2 - H^2), u = H + (u1 - H) s^2 (s in [0, 1]), H the centre's
   // distance to a's skeleton: for a ball's S on a plane delta_a = T + r - u, so the static
   // force is a polynomial in s (exact), and the moments (P is linear in rho) are smooth in s.
@@ -1465,7 +1476,7 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
         double w_in = 0, w_out = reach;
         s_warm = best_sp.s;
         if (inside(base + side * w_out * t)) break;
-        for (int it = 0; it < 50; ++it) {
+        for (int it = 0; it < 30; ++it) {
           const double m = 0.5 * (w_in + w_out);
           if (inside(base + side * m * t)) w_in = m; else w_out = m;
         }
@@ -1479,7 +1490,7 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
         if (inside(base + inward * out * axis)) {
           in = out;
         } else {
-          for (int it = 0; it < 40; ++it) {
+          for (int it = 0; it < 20; ++it) {
             const double m = 0.5 * (in + out);
             if (inside(base + inward * m * axis)) in = m; else out = m;
           }
