@@ -112,6 +112,38 @@ void BM_SphereOverBoxEdge(benchmark::State& state) {
 }
 BENCHMARK(BM_SphereOverBoxEdge);
 
+// The edge 9 cm into the flesh at 45 degrees (issue 23: on main the core passed both faces'
+// planes there and neither face counted: no force).
+void BM_SphereDeepOnBoxEdge(benchmark::State& state) {
+  const std::vector<SurfacePiece> faces = BoxFaces();
+  Partner b;
+  b.pieces = &faces;
+  Run(state, Ball(), At(Vec3(0.5, 0, 0.2) + (kR - 0.09) * Vec3(1, 1, 0).normalized()), b);
+}
+BENCHMARK(BM_SphereDeepOnBoxEdge);
+
+// The box's corner 5 cm into the flesh along its diagonal.
+void BM_SphereOnBoxCorner(benchmark::State& state) {
+  const std::vector<SurfacePiece> faces = BoxFaces();
+  Partner b;
+  b.pieces = &faces;
+  Run(state, Ball(), At(Vec3(0.5, 0, 0.5) + (kR - 0.05) * Vec3(1, 1, 1).normalized()), b);
+}
+BENCHMARK(BM_SphereOnBoxCorner);
+
+// A rigid cylinder's rim (radius 0.4 m, half height 0.3 m) 5 cm into the flesh at 45 degrees.
+void BM_SphereOnCylinderRim(benchmark::State& state) {
+  SurfacePiece s;
+  s.kind = SurfacePiece::Kind::kCylinder;
+  s.radius = 0.4;
+  s.half_length = 0.3;
+  const std::vector<SurfacePiece> cyl = {s};
+  Partner b;
+  b.pieces = &cyl;
+  Run(state, Ball(), At(Vec3(0.4, 0.3, 0) + (kR - 0.05) * Vec3(1, 1, 0).normalized()), b);
+}
+BENCHMARK(BM_SphereOnCylinderRim);
+
 }  // namespace
 
 BENCHMARK_MAIN();
