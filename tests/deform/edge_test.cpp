@@ -251,8 +251,10 @@ TEST(DeformEdge, MeshEdgeOfTrianglesIsTheBoxEdgeSharedEdgesOnce) {
   Worst worst;
   double worst_vs_quads = 0;
   for (const double d : kDepths) {
+    // At z = 0.4 the faces' diagonals (shared by their two triangles) cross S, and the ball
+    // reaches the end face z = 0.5 too.
     const std::vector<Pose> poses =
-        EdgePoses(Vec3(0.5, 1, 0.1), Vec3::UnitX(), Vec3::UnitY(), rects, d);
+        EdgePoses(Vec3(0.5, 1, 0.4), Vec3::UnitX(), Vec3::UnitY(), rects, d);
     CheckSweep("mesh edge", tris, poses, &worst);
     for (const Pose& pose : poses) {
       const Patch a = Evaluate(tris, pose), b = Evaluate(quads, pose);
