@@ -1,7 +1,10 @@
 // The deformable contact quadrature (issue 11; shared/research/implicit-model.md, sections 1
 // and 3): PairPatch integrates the pressure over the exact contact surface S.
 //
-// Rigid partner, planar pieces (planes, convex polygons): S lies in the piece's plane. The
+// Rigid partner, planar pieces (planes, convex polygons, a cylinder's caps as disks): S lies in
+// the piece's plane, and is the piece's part inside the flesh whatever the core does with that
+// plane (at an edge or a corner the core may reach past a face's plane while outside its
+// polygon: the face still counts; where the plane passes through the core, delta = T). The
 // flesh's region there, K = {delta_a > 0}, is convex (the distance to a convex core is a convex
 // function). The piece is first cut along the core's kink planes (body x_i = +-c, where the
 // core's nearest feature changes: a box's face, edge and corner regions, a capsule's side and
@@ -20,7 +23,8 @@
 //   rho = rho* + sqrt(m/A) sinh(t) otherwise (the sqrt's branch points removed: an entire
 //       integrand), or plain rho where delta is constant or not of that form (cylinder rims).
 //
-// Deformable partner, and curved rigid pieces (spheres, capsules, cylinders): S is the graph
+// Deformable partner, and curved rigid pieces (spheres, capsules, a cylinder's side: its
+// caps are planar, since no one direction sees both at a rim): S is the graph
 // of h = 0 over the plane perpendicular to the normal hint e, h = k_a delta_a - k_b delta_b
 // (pair) or the piece's signed distance (rigid). A polar grid of 32 rays about a centre line
 // inside S; on each line parallel to e, S's point by Newton on h (monotone along e between the
