@@ -228,7 +228,8 @@ void WarnSubstepsCapped(const char* command, std::int64_t timesteps) {
   std::fprintf(stderr,
                "guidesim %s: warning: %lld timesteps needed more than %d substeps for a "
                "deformable impact: for those, the flesh in contact was made softer, to what %d "
-               "substeps integrate stably (it sinks deeper than the scene's stiffness says); a "
+               "substeps integrate stably, until the pair parts (it sinks deeper than the "
+               "scene's stiffness says); a "
                "smaller timestep or a lower stiffness avoids it\n",
                command, static_cast<long long>(timesteps), FleshContacts::kMaxSubsteps,
                FleshContacts::kMaxSubsteps);

@@ -261,17 +261,23 @@ double SafeRoot(F&& f, double lo, double hi, double x, double tol) {
 // The accumulated integrals of one pair.
 struct Acc {
   Vec3 force{0, 0, 0}, torque_a{0, 0, 0}, torque_b{0, 0, 0}, cop_sum{0, 0, 0};
+  Vec3 elastic{0, 0, 0}, elastic_torque_a{0, 0, 0}, elastic_torque_b{0, 0, 0};
   double p_sum = 0, area = 0, stiffness = 0, depth_a = 0, depth_b = 0;
   double deepest = -kInf;
   Vec3 deepest_point{0, 0, 0};
   Vec3 com_a{0, 0, 0}, com_b{0, 0, 0};
 
-  // A sample of S at P: pressure p, vector area element dA (into a), scalar area.
-  void Add(const Vec3& P, double p, const Vec3& vector_area, double area_element) {
+  // A sample of S at P: pressure p (p_el = k delta of it without its damping), vector area
+  // element dA (into a), scalar area.
+  void Add(const Vec3& P, double p, double p_el, const Vec3& vector_area, double area_element) {
     const Vec3 f = p * vector_area;
     force += f;
     torque_a += (P - com_a).cross(f);
     torque_b -= (P - com_b).cross(f);
+    const Vec3 fe = p_el * vector_area;
+    elastic += fe;
+    elastic_torque_a += (P - com_a).cross(fe);
+    elastic_torque_b -= (P - com_b).cross(fe);
     const double pw = p * area_element;
     p_sum += pw;
     cop_sum += pw * P;
@@ -427,7 +433,7 @@ void PlanarSample(const PlanarJob& job, const Vec3& P, double dA) {
   if (!(delta > 0)) return;
   const double k = job.a.f->stiffness;
   const double p = k * delta * Damping(*job.a.m, *job.mb, job.beta, P, job.n);
-  job.acc->Add(P, p, dA * job.n, dA);
+  job.acc->Add(P, p, k * delta, dA * job.n, dA);
   job.acc->stiffness += k * job.n.dot(grad) * dA;
   job.acc->Depth(P, delta);
   job.acc->Record(P, p, delta, 0);
@@ -1209,7 +1215,7 @@ void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, dou
     const Vec3 vector_area = sp.gh * (w / he);
     const double area = ghn * w / he;
     const double p = ka * sp.da * Damping(*j.a.m, *j.mb, j.beta, sp.P, n);
-    acc->Add(sp.P, p, vector_area, area);
+    acc->Add(sp.P, p, ka * sp.da, vector_area, area);
     if (j.partner.b) {
       const double ga = sp.gda.dot(j.e), gb = -sp.gdb.dot(j.e);
       const double den = ka * ga + kb * gb;
@@ -1357,6 +1363,12 @@ Patch PairPatch(const Flesh& a, const Motion& ma, const Partner& b, const Vec3& 
   out.force = acc.force;
   out.torque_a = acc.torque_a;
   out.torque_b = acc.torque_b;
+  out.elastic_force = acc.elastic;
+  out.elastic_torque_a = acc.elastic_torque_a;
+  out.elastic_torque_b = acc.elastic_torque_b;
+  out.damping = b.flesh ? (b.flesh->stiffness * a.damping + a.stiffness * b.flesh->damping) /
+                              (a.stiffness + b.flesh->stiffness)
+                        : a.damping;
   const double fn = acc.force.norm();
   if (fn > 0) out.normal = acc.force / fn;
   out.normal_force = out.force.dot(out.normal);

@@ -64,6 +64,13 @@ struct Patch {
   // dF_n/dd, the pair's contact stiffness along the normal (unit: N/m): the substep guard's
   // omega^2 = stiffness / reduced mass.
   double stiffness = 0;
+  // The same integrals of the pressure without its damping, k delta (force - elastic_force
+  // is the Hunt-Crossley damping's part), and the pair's beta (unit: s/m): the step keeps
+  // the damping from overshooting (lib/sim/flesh.cpp, LimitDamping).
+  Vec3 elastic_force{0, 0, 0};       // on a (unit: N)
+  Vec3 elastic_torque_a{0, 0, 0};    // (unit: N m)
+  Vec3 elastic_torque_b{0, 0, 0};    // (unit: N m)
+  double damping = 0;
 };
 
 // The pair's quadrature at the motions given. `normal_hint`: unit, from b towards a (into a),

@@ -7,6 +7,72 @@
 
 namespace guidesim {
 
+namespace {
+
+// The pressure is linear in the stiffness (and S does not move when both scale alike).
+void ScaleStiffness(deform::Patch* patch, double s) {
+  patch->force *= s;
+  patch->torque_a *= s;
+  patch->torque_b *= s;
+  patch->elastic_force *= s;
+  patch->elastic_torque_a *= s;
+  patch->elastic_torque_b *= s;
+  patch->normal_force *= s;
+  patch->stiffness *= s;
+}
+
+// The Hunt-Crossley damping over one substep h, kept from overshooting. Its force is D v_n
+// along the normal at the centre of pressure, D = beta F_el (N s/m: the derivative of
+// int k delta (1 + beta v_n) dA in v_n where no point is clamped, its bound elsewhere), so
+// its explicit impulse h D v_n changes the closing speed v_n by the fraction x = h D / mu_n,
+// mu_n the pair's effective mass along the normal there. Past x = 1 it would turn an
+// approach into a separation (past x = 2, faster than the approach: a ball of beta = 400 s/m
+// dropped 2.3 m on k = 5e10 N/m^3 left the floor with 1e5 times its energy), which no
+// damping does. So for x > 1 the damping's part of the patch (force - elastic_force) is
+// scaled by 1/x: its impulse then stops the closing, no more. For x <= 1 (every contact of
+// the shipped scenes) it is the explicit force, bit for bit. The elastic part stays
+// explicit: the substep guard keeps its omega h small.
+void LimitDamping(deform::Patch* patch, const SolverBody& A, const SolverBody& B, double h) {
+  if (!(patch->damping > 0) || !patch->touching) return;
+  const double fe = patch->elastic_force.norm();
+  if (!(fe > 0)) return;
+  const Vec3 n = patch->elastic_force / fe;
+  const Vec3 ra = patch->centre_of_pressure - A.x, rb = patch->centre_of_pressure - B.x;
+  const double mu = EffectiveMass(A, ra, B, rb, n);
+  if (!(mu > 0)) return;
+  const double x = h * patch->damping * fe / mu;
+  if (!(x > 1)) return;
+  const double s = 1 / x;
+  patch->force = patch->elastic_force + s * (patch->force - patch->elastic_force);
+  patch->torque_a = patch->elastic_torque_a + s * (patch->torque_a - patch->elastic_torque_a);
+  patch->torque_b = patch->elastic_torque_b + s * (patch->torque_b - patch->elastic_torque_b);
+  const double fn = patch->force.norm();
+  if (fn > 0) patch->normal = patch->force / fn;
+  patch->normal_force = patch->force.dot(patch->normal);
+}
+
+// The deepest compression x >= 0 of a contact whose force is the power law F = c x^m, that
+// starts at x = 0 with the energy E (J) and is pushed in by the constant force f = mu a
+// (N; gravity's or an actuator's, a >= 0 closing): the root of c x^(m+1) / (m+1) - f x = E.
+// The left side is convex with value 0 at 0, so Newton from the right of the root converges
+// monotonically; x0 below makes the left side >= E + f x0 (each of its two halves covers one).
+double DeepestCompression(double c, double m, double E, double f) {
+  const double e = std::max(E, 0.0), push = std::max(f, 0.0);
+  double x = std::max(std::pow(2 * (m + 1) * e / c, 1 / (m + 1)),
+                      std::pow(2 * (m + 1) * push / c, 1 / m));
+  for (int it = 0; it < 60 && x > 0; ++it) {
+    const double g = c * std::pow(x, m + 1) / (m + 1) - push * x - e;
+    const double dg = c * std::pow(x, m) - push;
+    if (!(dg > 0) || !(g > 0)) break;
+    const double next = x - g / dg;
+    if (!(next < x)) break;
+    x = next;
+  }
+  return x;
+}
+
+}  // namespace
+
 deform::Motion FleshContacts::MotionOf(int body, const SolverBody& s) const {
   deform::Motion m;
   m.rotation = s.q.toRotationMatrix();
@@ -32,6 +98,11 @@ void FleshContacts::QueryPieces(FleshPair& p, const SolverBody& sa, const Solver
 void FleshContacts::Find(const std::vector<Contact>& contacts,
                          const std::vector<SolverBody>& bodies,
                          const std::vector<double>& motion_margins) {
+  // A pair still pressed keeps the softening it has (ChooseSubsteps).
+  held_.clear();
+  for (const FleshPair& p : pairs_) {
+    if (p.patch.touching && p.stiffness_scale < 1) held_.push_back({p.a, p.b, p.stiffness_scale});
+  }
   pairs_.clear();
   reach_.clear();
   first_kick_ = false;
@@ -55,6 +126,9 @@ void FleshContacts::Find(const std::vector<Contact>& contacts,
       p.a = bb;
       p.b = ba;
       p.normal = c.normal;
+    }
+    for (const Held& h : held_) {
+      if (h.a == p.a && h.b == p.b) p.stiffness_scale = h.scale;
     }
     const double ta = fa ? fa->flesh.thickness : 0, tb = fb ? fb->flesh.thickness : 0;
     p.gap = c.separation - (ta + tb);
@@ -91,57 +165,83 @@ deform::Patch FleshContacts::Evaluate(FleshPair& p, const std::vector<SolverBody
       deform::PairPatch(model_.flesh[static_cast<size_t>(p.a)]->flesh, ma, partner, p.normal);
   if (p.stiffness_scale != 1) {
     // The pressure is linear in the stiffness (and S does not move when both scale alike).
-    patch.force *= p.stiffness_scale;
-    patch.torque_a *= p.stiffness_scale;
-    patch.torque_b *= p.stiffness_scale;
-    patch.normal_force *= p.stiffness_scale;
-    patch.stiffness *= p.stiffness_scale;
+    ScaleStiffness(&patch, p.stiffness_scale);
   }
   return patch;
 }
 
+
 // omega^2 = K / mu at the compression the impact will reach (shared/research/implicit-model.md,
 // section 2, "Adaptive substeps"): the pair's force is taken as a power law F = c d^m near its
 // state (m = K d / F from the quadrature, 2 for a ball, 1 for a flat face), its energy
-// U = F d / (m + 1), and the deepest compression follows from U(d_max) = U(d) + mu u^2 / 2, u
-// the closing speed. A pair still apart but closing within the timestep is probed at a
-// compression of half the thinner flesh for its c and m.
-int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies, int configured,
+// U = F d / (m + 1), and the deepest compression follows from the energy balance
+// U(d_max) = U(d) + mu u^2 / 2 + mu a (d_max - d), u the closing speed and a the closing
+// acceleration the bodies' own forces give (gravity, actuators: `accelerations`), which keeps
+// pressing all through the timestep. A pair still apart is predicted to touch when its gap
+// closes within the timestep under u and a (so a hop that turns over and lands inside one
+// timestep is seen), at the speed sqrt(u^2 + 2 a gap); it is probed at a compression of half
+// the thinner flesh for its c and m.
+int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
+                                  const std::vector<Vec3>& accelerations, int configured,
                                   int last, double dt, bool* capped) {
   *capped = false;
   int n = configured;
   double hold = 0;  // the count the stiffest current contact needs to keep omega h <= kHoldOmegaH
   for (FleshPair& p : pairs_) {
-    p.stiffness_scale = 1;
+    // The softening of a pair pressed at the timestep end before (Find) holds while its flesh
+    // stays pressed: at a compression d, a stiffer flesh holds (s' - s) U(d) more energy than
+    // the motion gave it (a ball of k = 3.7e11 N/m^3 hopping 1 mm, softened on landing and
+    // given back its stiffness in mid-contact, gained 3 % a hop). It can only soften further
+    // until the pair parts; apart, it starts again from the scene's stiffness.
     p.patch = Evaluate(p, bodies, /*refresh_pieces=*/false);
+    if (!p.patch.touching) p.stiffness_scale = 1;
     const SolverBody& A = bodies[static_cast<size_t>(p.a)];
     const SolverBody& B = bodies[static_cast<size_t>(p.b)];
     const double inv = A.inv_mass + B.inv_mass;
     if (!(inv > 0)) continue;
     const double mu = 1 / inv;
-    const double u = std::max(0.0, (B.v - A.v).dot(p.normal));  // closing speed (m/s)
+    const double u = (B.v - A.v).dot(p.normal);  // closing speed (m/s)
+    const Vec3 aA = A.inv_mass > 0 ? accelerations[static_cast<size_t>(p.a)] : Vec3::Zero();
+    const Vec3 aB = B.inv_mass > 0 ? accelerations[static_cast<size_t>(p.b)] : Vec3::Zero();
+    const double a = (aB - aA).dot(p.normal);  // closing acceleration (m/s^2)
     double k_max = 0;
     const deform::Patch& now = p.patch;
     const double d = now.depth_a + now.depth_b;
-    if (now.normal_force > 0 && now.stiffness > 0 && d > 0) {
+    // The power law is the elastic force's (the damping's part comes and goes with v_n).
+    const double f_el = now.elastic_force.norm();
+    if (f_el > 0 && now.stiffness > 0 && d > 0) {
       hold = std::max(hold, dt * std::sqrt(now.stiffness / mu) / kHoldOmegaH);
-      const double m = std::clamp(now.stiffness * d / now.normal_force, 1.0, 3.0);
-      const double U = now.normal_force * d / (m + 1);
-      const double d_max = d * std::pow((U + 0.5 * mu * u * u) / U, 1 / (m + 1));
+      const double m = std::clamp(now.stiffness * d / f_el, 1.0, 3.0);
+      const double c = f_el / std::pow(d, m);
+      const double U = f_el * d / (m + 1);
+      // From x = 0 with the energy the state has: U(d) + the kinetic part, less the push's
+      // work over d (the balance above, measured from the contact's start).
+      const double E = U + 0.5 * mu * std::max(u, 0.0) * std::max(u, 0.0) - mu * a * d;
+      const double d_max = std::max(d, DeepestCompression(c, m, E, mu * a));
       k_max = now.stiffness * std::pow(d_max / d, m - 1);
-    } else if (u > 0 && p.gap < u * dt) {
-      const auto& fb = model_.flesh[static_cast<size_t>(p.b)];
-      double t_min = model_.flesh[static_cast<size_t>(p.a)]->flesh.thickness;
-      if (fb) t_min = std::min(t_min, fb->flesh.thickness);
-      const double d_p = 0.5 * t_min;
-      const deform::Patch probe =
-          Evaluate(p, bodies, false, -(std::max(p.gap, 0.0) + d_p) * p.normal);
-      const double dp = probe.depth_a + probe.depth_b;
-      if (probe.normal_force > 0 && probe.stiffness > 0 && dp > 0) {
-        const double m = std::clamp(probe.stiffness * dp / probe.normal_force, 1.0, 3.0);
-        const double c = probe.normal_force / std::pow(dp, m);
-        const double d_max = std::pow((m + 1) * mu * u * u / (2 * c), 1 / (m + 1));
-        k_max = m * c * std::pow(d_max, m - 1);
+    } else {
+      // The gap's closing over the timestep, at its largest on [0, dt]: u t + c a t^2, where
+      // symplectic Euler's n substeps give c = (n + 1) / 2n, so c = 1 bounds it for a
+      // pressing a (a ball hopping 3.09 mm, predicted by a t^2 / 2 to close 3.087 mm, landed
+      // in that timestep on 10 substeps and left at twice its speed) and 1/2 for a braking one.
+      const double t_top = a < 0 && u > 0 ? std::min(dt, -u / a) : dt;
+      const double closing = u * t_top + (a > 0 ? 1.0 : 0.5) * a * t_top * t_top;
+      const double u2 = u * u + 2 * a * std::max(p.gap, 0.0);  // the speed at the touch, squared
+      if (closing > p.gap && u2 > 0) {
+        const auto& fb = model_.flesh[static_cast<size_t>(p.b)];
+        double t_min = model_.flesh[static_cast<size_t>(p.a)]->flesh.thickness;
+        if (fb) t_min = std::min(t_min, fb->flesh.thickness);
+        const double d_p = 0.5 * t_min;
+        const deform::Patch probe =
+            Evaluate(p, bodies, false, -(std::max(p.gap, 0.0) + d_p) * p.normal);
+        const double dp = probe.depth_a + probe.depth_b;
+        const double fp = probe.elastic_force.norm();
+        if (fp > 0 && probe.stiffness > 0 && dp > 0) {
+          const double m = std::clamp(probe.stiffness * dp / fp, 1.0, 3.0);
+          const double c = fp / std::pow(dp, m);
+          const double d_max = DeepestCompression(c, m, 0.5 * mu * u2, mu * a);
+          k_max = m * c * std::pow(d_max, m - 1);
+        }
       }
     }
     if (!(k_max > 0)) continue;
@@ -150,13 +250,9 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies, int con
       // omega scales with sqrt(k): the stiffness kMaxSubsteps substeps can integrate.
       *capped = true;
       n = kMaxSubsteps;
-      p.stiffness_scale = std::pow(kMaxSubsteps / need, 2);
-      const double s = p.stiffness_scale;
-      p.patch.force *= s;
-      p.patch.torque_a *= s;
-      p.patch.torque_b *= s;
-      p.patch.normal_force *= s;
-      p.patch.stiffness *= s;
+      const double s = std::pow(kMaxSubsteps / need, 2);
+      p.stiffness_scale *= s;  // the patch is already scaled by the held softening
+      ScaleStiffness(&p.patch, s);
     } else {
       n = std::max(n, static_cast<int>(need));
     }
@@ -172,13 +268,16 @@ void FleshContacts::Impulse(std::vector<SolverBody>* bodies, double dt) const {
     if (!p.patch.touching) continue;
     SolverBody& A = (*bodies)[static_cast<size_t>(p.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(p.b)];
+    // The elastic part alone: the half-kick lag is the conservative force's; the damping's
+    // (limited apart, LimitDamping) can be any size at the timestep start, and moved
+    // by it a ball of beta = 449 s/m landing at 0.4 m/s left at 44 m/s.
     if (A.inv_mass > 0) {
-      A.v += dt * A.inv_mass * p.patch.force;
-      A.w += dt * (A.inv_inertia * p.patch.torque_a);
+      A.v += dt * A.inv_mass * p.patch.elastic_force;
+      A.w += dt * (A.inv_inertia * p.patch.elastic_torque_a);
     }
     if (B.inv_mass > 0) {
-      B.v -= dt * B.inv_mass * p.patch.force;
-      B.w += dt * (B.inv_inertia * p.patch.torque_b);
+      B.v -= dt * B.inv_mass * p.patch.elastic_force;
+      B.w += dt * (B.inv_inertia * p.patch.elastic_torque_b);
     }
   }
 }
@@ -189,6 +288,10 @@ void FleshContacts::Kick(std::vector<SolverBody>* bodies, double h) {
     for (FleshPair& p : pairs_) p.patch = Evaluate(p, *bodies, /*refresh_pieces=*/true);
   }
   first_kick_ = false;
+  for (FleshPair& p : pairs_) {
+    LimitDamping(&p.patch, (*bodies)[static_cast<size_t>(p.a)],
+                     (*bodies)[static_cast<size_t>(p.b)], h);
+  }
   for (FleshPair& p : pairs_) {
     SolverBody& A = (*bodies)[static_cast<size_t>(p.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(p.b)];

@@ -34,7 +34,8 @@ struct FleshPair {
   std::vector<SurfacePiece> pieces;  // a rigid partner's surface near a (world)
   deform::Patch patch;           // the last substep's
   // 1, or less for a timestep whose impact would need more than kMaxSubsteps substeps: the
-  // pressure is scaled down to what kMaxSubsteps integrate stably (omega h = kOmegaH).
+  // pressure is scaled down to what kMaxSubsteps integrate stably (omega h = kOmegaH). It
+  // holds, or drops further, until the pair's flesh is no longer pressed at a timestep start.
   double stiffness_scale = 1;
   // The friction row at the centre of pressure (this substep's).
   Vec3 ra{0, 0, 0}, rb{0, 0, 0}, t1{1, 0, 0}, t2{0, 0, 1};
@@ -57,13 +58,15 @@ class FleshContacts {
   // stiffness_scale): softer than the scene says, but stable.
   // `last`: the count of the timestep before, kept while a contact is stiff enough that
   // a change would move its energy (omega_now h > kHoldOmegaH).
-  int ChooseSubsteps(const std::vector<SolverBody>& bodies, int configured, int last, double dt,
-                     bool* capped);
+  // `accelerations`: per body, what its own forces (gravity, actuators) do to it over the
+  // timestep (m/s^2), which press a contact on or bring a pair apart into one.
+  int ChooseSubsteps(const std::vector<SolverBody>& bodies, const std::vector<Vec3>& accelerations,
+                     int configured, int last, double dt, bool* capped);
   // The pressure impulses over one substep h, at the bodies' current poses and velocities
   // (symplectic Euler, as every force of the step); prepares the friction rows.
   void Kick(std::vector<SolverBody>* bodies, double h);
-  // Impulses dt x F of the patches found at the timestep start (ChooseSubsteps), dt of
-  // either sign: World::Step's change of substep length (see there).
+  // Impulses dt x F_el of the patches found at the timestep start (ChooseSubsteps; their
+  // elastic part), dt of either sign: World::Step's change of substep length (see there).
   void Impulse(std::vector<SolverBody>* bodies, double dt) const;
   // One sweep of the friction rows.
   void SolveFriction(std::vector<SolverBody>* bodies);
@@ -88,6 +91,11 @@ class FleshContacts {
   CompiledModel& model_;
   std::vector<FleshPair> pairs_;
   std::vector<double> reach_;    // per pair: how far a may move in the timestep (m)
+  struct Held {
+    int a, b;
+    double scale;
+  };
+  std::vector<Held> held_;       // Find's scratch: the softened pairs of the timestep before
   bool first_kick_ = false;      // the patches from ChooseSubsteps are the first substep's
 };
 

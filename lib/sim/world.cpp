@@ -515,9 +515,19 @@ void World::DetectContacts() {
   n_ = compiled_.model.substeps;
   if (compiled_.has_flesh) {
     flesh_.Find(contacts_, solver_bodies_, motion_margins_);
+    // What the bodies' own forces do over the timestep: they press a contact on, or close a
+    // gap within it (a hop that turns over and lands between two timestep boundaries).
+    accelerations_.assign(state_.bodies.size(), Vec3::Zero());
+    for (size_t i = 0; i < state_.bodies.size(); ++i) {
+      if (solver_bodies_[i].inv_mass == 0) continue;
+      accelerations_[i] = compiled_.model.gravity;
+      const GuidanceState& g = state_.guidance[i];
+      if (g.has_translation) accelerations_[i] += solver_bodies_[i].inv_mass * g.force;
+    }
     bool capped = false;
     const int last = state_.substeps_last > 0 ? state_.substeps_last : compiled_.model.substeps;
-    n_ = flesh_.ChooseSubsteps(solver_bodies_, compiled_.model.substeps, last, dt, &capped);
+    n_ = flesh_.ChooseSubsteps(solver_bodies_, accelerations_, compiled_.model.substeps, last, dt,
+                               &capped);
     if (capped) ++substeps_capped_;
   }
   h_ = n_ == compiled_.model.substeps ? compiled_.h : dt / n_;

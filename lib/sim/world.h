@@ -266,6 +266,7 @@ class World {
   std::vector<CollisionPose> poses_;
   ContactQuery query_;
   std::vector<double> motion_margins_;  // per body: the query's margin less any flesh (m)
+  std::vector<Vec3> accelerations_;     // per body: gravity + actuator force / m (m/s^2)
   std::vector<Contact> contacts_;
   ContactSolver solver_;
   std::vector<SolverBody> solver_bodies_;
