@@ -838,7 +838,12 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
   const double T = a.f->thickness;
   const Vec3 s = a.SupportMin(n);
   const double h = n.dot(s) - offset;
-  if (!(h > 0) || !(h < T)) return;  // core behind the plane (the core contact's), or no contact
+  // No contact when the core is T or more in front of the plane. A core that reached it, or
+  // passed it by less than T (crushed flesh: the core contact carries what the flesh cannot),
+  // keeps its flesh's pressure, k T where the core passed the plane (delta is T on the core),
+  // so the flesh's force, area and centre of pressure run on continuously as the core touches
+  // (issue 23.5). A core T or more behind it is the core contact's alone, as before.
+  if (!(h < T) || !(h > -T)) return;
   const Vec3 foot = s - h * n;
   auto project = [&](const Vec3& p) { return Vec3(p - (n.dot(p) - offset) * n); };
   Scratch& sc = GetScratch();
@@ -861,7 +866,7 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
       const Vec3 eo = (base[(i + 1) % nb] - base[i]).cross(n);
       inside = eo.dot(foot - base[i]) <= 1e-12 * reach * eo.norm();
     }
-    if (inside) acc->Depth(foot, T - h);
+    if (inside) acc->Depth(foot, std::min(T, T - h));
   }
   // The kink planes that cut the piece's plane.
   const Core& core = a.f->core;

@@ -565,8 +565,18 @@ TEST(DeformContact, DegenerateInputsGiveNoNaN) {
     EXPECT_TRUE(AllFinite(p)) << d;
     EXPECT_LE(p.normal_force, SpherePlaneForce(kK, kR, d) * (1 + 1e-3)) << d;
   }
-  // Compression T: the core on the plane (the rigid core contact's), and past it.
-  for (double y : {kR - kT, kR - kT - 0.01, 0.0, -1.0}) {
+  // Compression T: the core on the plane, and past it by less than T: the crushed flesh
+  // still presses (issue 23.5), at depth T, on the plane's disc inside the rest sphere.
+  for (double y : {kR - kT, kR - kT - 0.01}) {
+    p = OnPieces(ball, At(Vec3(0, y, 0)), floor, Vec3::UnitY());
+    EXPECT_TRUE(AllFinite(p)) << y;
+    EXPECT_TRUE(p.touching) << y;
+    EXPECT_DOUBLE_EQ(p.depth_a, kT) << y;
+    EXPECT_NEAR(p.area, kPi * (kR * kR - y * y), 1e-3 * kR * kR) << y;
+    EXPECT_GT(p.normal_force, SpherePlaneForce(kK, kR, kT * (1 - 1e-9))) << y;
+  }
+  // A core T or more past the plane: the rigid core contact's alone.
+  for (double y : {kR - 2 * kT, -1.0}) {
     p = OnPieces(ball, At(Vec3(0, y, 0)), floor, Vec3::UnitY());
     EXPECT_TRUE(AllFinite(p)) << y;
     EXPECT_FALSE(p.touching) << y;
