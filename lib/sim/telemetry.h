@@ -14,8 +14,9 @@ const char* TelemetryHeader();
 // Appends the rows of every body for the world's current state to *out.
 void AppendTelemetryRows(const World& world, std::string* out);
 
-// The contacts CSV (simulate --contacts-csv; issue 11): one row per body pair in contact per
-// control timestep, from its last substep (World::ContactReports). Forces in N on body_a,
+// The contacts CSV (simulate --contacts-csv; issues 11, 23): one row per body pair that
+// touched in any substep of a control timestep (World::ContactReports): the timestep's mean
+// force and torque, its peak depths. Forces in N on body_a,
 // torques in N m on body_a about its centre of mass, depths in m, area in m^2, the centre of
 // pressure in world m, the normal into body_a, substeps the count of that timestep.
 const char* ContactsHeader();

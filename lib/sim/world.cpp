@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
+#include <utility>
 
 namespace guidesim {
 namespace {
@@ -157,6 +158,8 @@ void World::Step(const SubstepObserver& observer) {
   if (!started_ && !CheckHealth()) return;
   started_ = true;
   std::fill(in_contact_.begin(), in_contact_.end(), 0);
+  step_reports_.clear();
+  step_report_peak_.clear();
   script_log_.clear();
   std::fill(pair_now_.begin(), pair_now_.end(), 0);
   DetectContacts();
@@ -174,6 +177,7 @@ void World::Step(const SubstepObserver& observer) {
       if (b.inv_mass > 0) b.v += dh * compiled_.model.gravity;
     }
     flesh_.Impulse(&solver_bodies_, dh);
+    AccumulateShiftImpulses(dh);
     StoreSolverBodies();
   }
   // The actuator forces of the state are for the scene's substep count (Guide); a timestep
@@ -634,6 +638,7 @@ void World::Substep(int k) {
       if (p.patch.touching) in_contact_[static_cast<size_t>(p.a)] = in_contact_[static_cast<size_t>(p.b)] = 1;
     }
     if (!pair_now_.empty()) MarkWatchedPairs();
+    AccumulateContactReports();
   }
   StoreSolverBodies();
   ++state_.substep;
@@ -748,6 +753,103 @@ void World::IntegrateAngular(size_t i, SolverBody& b) const {
 namespace guidesim {
 
 void World::ContactReports(std::vector<ContactReport>* out) const {
+  *out = step_reports_;
+  const double dt = compiled_.model.timestep;
+  for (ContactReport& r : *out) {
+    r.force /= dt;
+    r.torque /= dt;
+  }
+}
+
+// Merges this substep's reports (SubstepContactReports) into the timestep's, both in body
+// pair order: impulses summed, depths at their largest, the rest from the peak substep.
+void World::AccumulateContactReports() {
+  SubstepContactReports(&substep_reports_);
+  MergeContactReports(h_);
+}
+
+// The elastic impulses dh x F_el of World::Step's change of substep length, as reports of
+// their pairs, so that the timestep's impulse is all the pair exchanged.
+void World::AccumulateShiftImpulses(double dh) {
+  substep_reports_.clear();
+  for (const FleshPair& p : flesh_.pairs()) {
+    if (!p.patch.touching) continue;
+    ContactReport& rep = substep_reports_.emplace_back();
+    const int a = std::min(p.a, p.b), b = std::max(p.a, p.b);
+    const bool same = p.a == a;
+    const deform::Patch& s = p.patch;
+    rep.body_a = a;
+    rep.body_b = b;
+    rep.kind = ContactReport::Kind::kDeformable;
+    rep.force = same ? s.elastic_force : Vec3(-s.elastic_force);
+    rep.torque = same ? s.elastic_torque_a : s.elastic_torque_b;
+    rep.depth_a = same ? s.depth_a : s.depth_b;
+    rep.depth_b = same ? s.depth_b : s.depth_a;
+    rep.area = s.area;
+    rep.centre_of_pressure = s.centre_of_pressure;
+    rep.normal = same ? s.normal : Vec3(-s.normal);
+  }
+  std::sort(substep_reports_.begin(), substep_reports_.end(),
+            [](const ContactReport& x, const ContactReport& y) {
+              return std::pair(x.body_a, x.body_b) < std::pair(y.body_a, y.body_b);
+            });
+  MergeContactReports(dh);
+}
+
+// Merges substep_reports_ (forces) into the timestep's reports (impulses, h x the forces).
+void World::MergeContactReports(double h) {
+  merged_reports_.clear();
+  merged_peak_.clear();
+  auto key = [](const ContactReport& r) {
+    return r.kind == ContactReport::Kind::kRigid ? std::abs(r.force.dot(r.normal))
+                                                 : r.depth_a + r.depth_b;
+  };
+  size_t i = 0, j = 0;
+  while (i < step_reports_.size() || j < substep_reports_.size()) {
+    const bool take_old =
+        j == substep_reports_.size() ||
+        (i < step_reports_.size() &&
+         std::pair(step_reports_[i].body_a, step_reports_[i].body_b) <=
+             std::pair(substep_reports_[j].body_a, substep_reports_[j].body_b));
+    const bool same = take_old && j < substep_reports_.size() &&
+                      step_reports_[i].body_a == substep_reports_[j].body_a &&
+                      step_reports_[i].body_b == substep_reports_[j].body_b;
+    if (take_old && !same) {
+      merged_reports_.push_back(step_reports_[i]);
+      merged_peak_.push_back(step_report_peak_[i]);
+      ++i;
+      continue;
+    }
+    ContactReport now = substep_reports_[j++];
+    now.force *= h;  // the impulse of this substep
+    now.torque *= h;
+    const double k = key(substep_reports_[j - 1]);
+    if (!same) {
+      merged_reports_.push_back(now);
+      merged_peak_.push_back(k);
+      continue;
+    }
+    const ContactReport& old = step_reports_[i];
+    const double old_key = step_report_peak_[i++];
+    ContactReport m = k > old_key ? now : old;
+    m.force = old.force + now.force;
+    m.torque = old.torque + now.torque;
+    m.depth_a = std::max(old.depth_a, now.depth_a);
+    m.depth_b = std::max(old.depth_b, now.depth_b);
+    if (old.kind == ContactReport::Kind::kCore || now.kind == ContactReport::Kind::kCore) {
+      m.kind = ContactReport::Kind::kCore;
+    } else if (old.kind == ContactReport::Kind::kDeformable) {
+      m.kind = ContactReport::Kind::kDeformable;
+    }
+    merged_reports_.push_back(m);
+    merged_peak_.push_back(std::max(k, old_key));
+  }
+  std::swap(step_reports_, merged_reports_);
+  std::swap(step_report_peak_, merged_peak_);
+}
+
+// What every pair in contact did in the current substep (forces, not impulses).
+void World::SubstepContactReports(std::vector<ContactReport>* out) const {
   out->clear();
   // The contact solver's last substep, by body pair (its contacts are in contacts_ order).
   struct Rigid {

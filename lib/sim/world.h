@@ -185,9 +185,13 @@ class World {
   // its last substep (see sim/flesh.h).
   const std::vector<FleshPair>& flesh_pairs() const { return flesh_.pairs(); }
 
-  // What every pair in contact did in the last substep of the last timestep, one entry per
-  // body pair (simulate --contacts-csv): kind rigid (the contact solver's impulses), deformable
-  // (the pressure on S) or core (a deformable pair whose cores pushed as rigid bodies too).
+  // What every pair in contact did during the last timestep, one entry per body pair that
+  // touched in any of its substeps (simulate --contacts-csv): kind rigid (the contact
+  // solver's impulses), deformable (the pressure on S) or core (a deformable pair whose cores
+  // pushed as rigid bodies too, in some substep). The force and torque are the timestep's
+  // means (the substeps' impulses summed, over dt), so force x dt is the pair's impulse; the
+  // depths are the largest of the substeps, and the area, centre of pressure and normal those
+  // of the substep of the largest depth (rigid: of the largest normal force).
   struct ContactReport {
     enum class Kind { kRigid, kDeformable, kCore };
     int body_a = -1, body_b = -1;  // body_a < body_b
@@ -267,6 +271,16 @@ class World {
   ContactQuery query_;
   std::vector<double> motion_margins_;  // per body: the query's margin less any flesh (m)
   std::vector<Vec3> accelerations_;     // per body: gravity + actuator force / m (m/s^2)
+  // The contact reports of this timestep so far (AccumulateContactReports): force and torque
+  // hold the impulses summed over its substeps until the timestep ends.
+  std::vector<ContactReport> step_reports_;
+  std::vector<double> step_report_peak_;  // per step_reports_ entry: its peak substep's key
+  std::vector<ContactReport> substep_reports_, merged_reports_;  // scratch
+  std::vector<double> merged_peak_;
+  void SubstepContactReports(std::vector<ContactReport>* out) const;
+  void AccumulateContactReports();
+  void AccumulateShiftImpulses(double dh);
+  void MergeContactReports(double h);
   std::vector<Contact> contacts_;
   ContactSolver solver_;
   std::vector<SolverBody> solver_bodies_;

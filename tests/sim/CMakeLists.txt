@@ -22,3 +22,4 @@ guidesim_test(sim_sync_group_test SOURCES sync_group_test.cpp LIBS guidesim_sim 
 guidesim_test(sim_script_test SOURCES script_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_limits_test SOURCES limits_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_energy_audit_test SOURCES energy_audit_test.cpp LIBS guidesim_sim)
+guidesim_test(sim_contact_report_test SOURCES contact_report_test.cpp LIBS guidesim_sim guidesim_scene)
