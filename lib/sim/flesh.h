@@ -11,9 +11,11 @@
 //   friction   one Coulomb row pair at the centre of pressure, |lambda_t| <= mu h F_n;
 // and the cores themselves stay in the rigid contact solver as speculative contacts: they
 // push only once a compression would exceed the flesh (kind "core"), so nothing passes through.
-// The substep count of a timestep is raised so that omega h <= 0.5 for the stiffest pair
-// (omega^2 = contact stiffness / reduced mass at the compression the impact will reach), where
-// the explicit force is exact; the research note shows a compliant solve would not be.
+// The substep count of a timestep is raised so that omega h <= kOmegaH (0.3) for the stiffest
+// pair (omega^2 = contact stiffness / reduced mass at the compression the impact will reach,
+// gravity's and the actuators' push included), where the explicit force is exact (the
+// research note: e within 1.2e-3 up to omega h = 0.5); a compliant solve would not be. The
+// Hunt-Crossley damping is kept from overshooting (flesh.cpp, LimitDamping).
 #include <vector>
 
 #include "collision/collision.h"
@@ -51,7 +53,7 @@ class FleshContacts {
   // per-body margins the contacts were found with (the flesh excluded).
   void Find(const std::vector<Contact>& contacts, const std::vector<SolverBody>& bodies,
             const std::vector<double>& motion_margins);
-  // The substeps this timestep needs: at least `configured`, so that omega h <= 0.5 for every
+  // The substeps this timestep needs: at least `configured`, so that omega h <= kOmegaH for every
   // pair, at most kMaxSubsteps. Evaluates each pair at the timestep start (reused by the
   // first kick). *capped: the bound could not be met for some pair, whose stiffness is then
   // scaled down for this timestep to what kMaxSubsteps substeps integrate (FleshPair::
