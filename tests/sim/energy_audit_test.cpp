@@ -170,5 +170,98 @@ TEST(EnergyAudit, StiffDampedBallDoesNotLeapFromASmallHop) {
                                       << " J after " << a.worst_before << " J";
 }
 
+// With an actuator: a deformable ball dropped on a guided rigid platform that hovers on its
+// path (translation actuator, compensating gravity). The platform's actuator works when the
+// ball lands (it pushes back to its path), so the pair's mechanical energy after each contact
+// may exceed what it had before by that work W = sum over substeps of F . dx, no more. 40
+// cases, k over 1e3..1e12 N/m^3, beta 0 or 1e-3..1e3 s/m: worst 2.2e-3 of the energy at
+// stake (main at 5d17939: 9.1e5).
+TEST(EnergyAudit, NoContactGainsMoreThanTheActuatorsWork) {
+  std::mt19937_64 rng(2305);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, u(rng)); };
+  constexpr int kCases = 40;
+  int contacts = 0, failures = 0;
+  double worst = -1e300, work_total = 0;
+  for (int i = 0; i < kCases; ++i) {
+    const double k = log_uniform(1e3, 1e12);
+    const double beta = u(rng) < 0.2 ? 0.0 : log_uniform(1e-3, 1e3);
+    const double R = 0.05 + 0.2 * u(rng), T = R * (0.1 + 0.8 * u(rng));
+    const double mass = log_uniform(0.1, 5), height = log_uniform(0.01, 3);
+    Model m = test::EmptyModel(3);
+    Body platform = test::BoxBody("platform", Vec3(1, 0.2, 1), Vec3(0, 0.5, 0));
+    platform.mass = 5;
+    TranslationActuator ta;
+    ta.max_force = 500;
+    ta.basic_distance = 0.1;
+    ta.keys = {Vec3(0, 0.5, 0), Vec3(0, 0.5001, 0)};
+    platform.translation = ta;
+    m.bodies.push_back(platform);
+    Body b = test::SphereBody("ball", R, Vec3(0, 0.6 + R + height, 0));
+    b.mass = mass;
+    Deformable d;
+    d.thickness = T;
+    d.stiffness = k;
+    d.damping = beta;
+    b.deformable = d;
+    m.bodies.push_back(b);
+    World w(m);
+    const double g = -m.gravity.y();
+    double work = 0;  // the actuator's, since the start (J)
+    Vec3 force_used = Vec3::Zero();  // the actuator's force over the last timestep (N)
+    // Both bodies' free-flight energies, the half-kick term with each body's whole
+    // acceleration (the platform's: gravity and its actuator's force of the last timestep).
+    auto energy = [&]() {
+      const double h = m.timestep / w.substeps();
+      double e = 0;
+      for (size_t j = 0; j < 2; ++j) {
+        const BodyState& s = w.state().bodies[j];
+        const double mj = *m.bodies[j].mass;
+        e += w.KineticEnergy(j) + mj * g * s.x.y() - 0.5 * h * mj * g * s.v.y();
+      }
+      return e + 0.5 * h * force_used.dot(w.state().bodies[0].v);
+    };
+    double before = energy(), work_before = 0;
+    bool in_contact = false;
+    const int steps = static_cast<int>(std::lround(3 / m.timestep));
+    for (int s = 0; s < steps && !w.failed(); ++s) {
+      bool touched = false;
+      w.Step([&](const std::vector<BodyState>& pre, double, const State& after) {
+        work += after.guidance[0].force.dot(after.bodies[0].x - pre[0].x);
+        force_used = after.guidance[0].force;
+        // The rest surface within the platform's top face (0.1 above its centre).
+        if (after.bodies[1].x.y() - after.bodies[0].x.y() <= 0.1 + R) touched = true;
+      });
+      if (touched) in_contact = true;
+      if (w.state().bodies[1].x.y() - w.state().bodies[0].x.y() <= 0.1 + R) continue;
+      const double e = energy();
+      if (in_contact) {
+        ++contacts;
+        const double w_done = work - work_before;
+        // At stake: the drop's energy down to the ball's core on the platform, and the work.
+        const double scale = mass * g * (height + T) + std::abs(w_done);
+        const double gain = (e - before - w_done) / scale;
+        worst = std::max(worst, gain);
+        if (gain > kGainBound) {
+          ++failures;
+          ADD_FAILURE() << "case " << i << ": k " << k << " N/m^3, beta " << beta << " s/m, R " << R
+                        << " m, T " << T << " m, m " << mass << " kg, dropped " << height
+                        << " m: at t = " << w.state().time << " s, " << e << " J after " << before
+                        << " J with " << w_done << " J of actuator work (gain " << gain << ")";
+        }
+        in_contact = false;
+      }
+      before = e;
+      work_before = work;
+    }
+    work_total += std::abs(work);
+    EXPECT_FALSE(w.failed()) << "case " << i << ": " << w.state().failure;
+  }
+  std::printf("energy audit with an actuator: %d cases, %d contacts, worst gain beyond the "
+              "actuator's work %.3g of the energy at stake (|work| %.3g J in all)\n",
+              kCases, contacts, worst, work_total);
+  EXPECT_GT(contacts, kCases / 2);
+}
+
 }  // namespace
 }  // namespace guidesim
