@@ -175,7 +175,7 @@ TEST(EnergyAudit, StiffDampedBallDoesNotLeapFromASmallHop) {
 // ball lands (it pushes back to its path), so the pair's mechanical energy after each contact
 // may exceed what it had before by that work W = sum over substeps of F . dx, no more. 40
 // cases, k over 1e3..1e12 N/m^3, beta 0 or 1e-3..1e3 s/m: worst 2.2e-3 of the energy at
-// stake (main at 5d17939: 9.1e5).
+// stake (before, at 1b42d83: 9.1e5).
 TEST(EnergyAudit, NoContactGainsMoreThanTheActuatorsWork) {
   std::mt19937_64 rng(2305);
   std::uniform_real_distribution<double> u(0, 1);
