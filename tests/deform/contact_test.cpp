@@ -568,7 +568,13 @@ TEST(DeformContact, DegenerateInputsGiveNoNaN) {
   // Compression T: the core on the plane, and past it: S is still the plane's part inside the
   // flesh (delta = T where the plane passes through the core, whose rigid contact carries the
   // rest), so the force goes on from the closed form at d = T (edge_test.cpp checks the closed
-  // form past it); a ball wholly behind the plane by more than its flesh has no S.
+  // form past it); a ball wholly behind the plane by more than its flesh has no S. Crushed
+  // flesh keeps its depth T and its area, the plane's disc inside the rest sphere (issue 23.5).
+  for (double y : {kR - kT, kR - kT - 0.01}) {
+    p = OnPieces(ball, At(Vec3(0, y, 0)), floor, Vec3::UnitY());
+    EXPECT_DOUBLE_EQ(p.depth_a, kT) << y;
+    EXPECT_NEAR(p.area, kPi * (kR * kR - y * y), 1e-3 * kR * kR) << y;
+  }
   for (double y : {kR - kT, kR - kT - 0.01, 0.0}) {
     p = OnPieces(ball, At(Vec3(0, y, 0)), floor, Vec3::UnitY());
     EXPECT_TRUE(AllFinite(p)) << y;
