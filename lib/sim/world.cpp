@@ -74,6 +74,7 @@ void World::Init() {
   const size_t n = compiled_.model.bodies.size();
   poses_.resize(n);
   touching_.assign(n, 0);
+  supports_.assign(n, {});
   in_contact_.assign(n, 0);
   query_.margins.resize(n);
   motion_margins_.resize(n);
@@ -253,6 +254,18 @@ void World::Guide(bool start) {
     touching_[static_cast<size_t>(p.a)] = 1;
     touching_[static_cast<size_t>(p.b)] = 1;
   }
+  // The supports of the last timestep (see Sense): contacts of its last substep with an
+  // immovable body (static, or of no inverse mass) that pushed, in the solver's order.
+  for (std::vector<Vec3>& s : supports_) s.clear();
+  auto immovable = [&](int j) {
+    const RigidInfo& info = compiled_.info[static_cast<size_t>(j)];
+    return info.is_static || info.inv_mass == 0;
+  };
+  for (const SolverContact& c : solver_.contacts()) {
+    if (!(c.lambda_n > 0)) continue;
+    if (immovable(c.a)) supports_[static_cast<size_t>(c.b)].push_back(c.n);  // n: from a into b
+    if (immovable(c.b)) supports_[static_cast<size_t>(c.a)].push_back(-c.n);
+  }
   // Every body's own targets first, then the sync groups' limit on them, then the actuators
   // (a body's guidance reads no other body's, so this order gives what one pass would).
   const bool groups = !compiled_.model.sync_groups.empty();
@@ -331,6 +344,18 @@ Mat3 World::WorldInertia(size_t i) const {
 // path there is nothing left to follow, so the actuator keeps the compensation it arrived
 // with. A body hovering at its last key touches nothing and goes on learning (gravity, a
 // steady wind); knocked away from the end, or lifted off its support, a body learns again.
+//
+// On a support, on the way too (SenseExternalForce, control/actuator.h): a contact with an
+// immovable body that pushed the body in the last timestep. Along the support's normal the
+// body does not move, so the reading there is the opposite of the actuator's own force, and
+// learning it winds the force up against the support the same way, at every step of the
+// travel (a 5 kg box guided 40 s along a floor at its resting height ended with 41 N of its
+// 49 N weight on its actuator; 1 mm lower, the saturated actuator pressed it into the floor
+// with 120 N). So the sensor learns only in the directions its supports leave free (the
+// friction and the slope's pull along a floor), and what the supports balance of what it has
+// learned (a weight learned in the air, on landing) is theirs: it is not compensated. The
+// end-of-path hold above is the same rule at rest, in every direction (there, static
+// friction answers the actuator along the floor too).
 void World::Sense(size_t i) {
   GuidanceState& g = state_.guidance[i];
   if (!g.predicted) return;
@@ -339,7 +364,7 @@ void World::Sense(size_t i) {
   const double beta = dt / (kSensorTime + dt);
   if (g.has_translation && !g.translation_settled) {
     const Vec3 raw = EstimateExternalForce(compiled_.info[i].mass, state_.bodies[i].x, g.predicted_x, dt, n);
-    g.external_force += beta * (raw - g.external_force);
+    g.external_force = SenseExternalForce(g.external_force, raw, beta, supports_[i]);  // eq 8
   }
   if (g.has_rotation && !g.rotation_settled) {
     const Vec3 raw =

@@ -270,6 +270,9 @@ class World {
   ContactSolver solver_;
   std::vector<SolverBody> solver_bodies_;
   std::vector<char> touching_;   // per body: touched another body in the last timestep
+  // Per body: the normals (into it) of its supports in the last timestep, contacts with an
+  // immovable body that pushed it (see Sense).
+  std::vector<std::vector<Vec3>> supports_;
   std::vector<char> in_contact_; // per body: pushed by a contact during the last timestep
   std::vector<BodyState> before_;  // the bodies before the substep, for the observer
   std::vector<ContactSoftness> softness_;  // per contact, when softness_fn_ is set

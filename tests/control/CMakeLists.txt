@@ -1,2 +1,3 @@
 guidesim_test(control_test SOURCES target_test.cpp LIBS guidesim_control)
 guidesim_test(control_timed_target_test SOURCES timed_target_test.cpp LIBS guidesim_control)
+guidesim_test(control_sensor_test SOURCES sensor_test.cpp LIBS guidesim_control)
