@@ -109,6 +109,75 @@ void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, doub
   if (applied != 0) ApplyAngularImpulse(A, B, applied * u);
 }
 
+// The ball's cone row solved through the joint's point: a swing impulse lambda u (a couple)
+// comes with the point impulse lambda p, p = -K_pp^-1 K_pc, that leaves the anchors' relative
+// velocity as it was, so the row acts with the effective mass of the swing of a body held at
+// the anchor, the Schur complement 1 / k, k = K_cc + K_pc . p (block elimination of the
+// point rows, K as in SolveBlock; K_pc = -(Sa Ia + Sb Ib) u, K_cc = u . (Ia + Ib) u). Solved
+// as a couple alone, the row saw only the child's inertia about its own centre: for a small
+// ball on a tether, next to nothing against its m L^2 about the anchor, so each sweep's couple
+// mostly spun the ball about itself, the point row that followed swung it on, and a 100
+// degree cone let a 5 cm ball 1 m out swing to 104.6 degrees at 3 m/s. The warm start applies
+// the accumulated impulse the same way, couple and point impulse together.
+struct ConeRow {
+  Vec3 ra{0, 0, 0}, rb{0, 0, 0};  // the anchors' midpoint from each centre of mass (m)
+  Vec3 p{0, 0, 0};                // point impulse per unit swing impulse (1/m)
+  double k = 0;                   // 1 / effective mass of the swing (1/(kg m^2))
+};
+
+template <typename J>
+bool MakeConeRow(const J& j, const SolverBody& A, const SolverBody& B, const Vec3& u,
+                 ConeRow* row) {
+  const Mat3 Ia = InvInertia(A), Ib = InvInertia(B);
+  const Vec3 mid = 0.5 * ((A.x + A.q * j.anchor_a) + (B.x + B.q * j.anchor_b));
+  row->ra = mid - A.x;
+  row->rb = mid - B.x;
+  const Mat3 Sa = Skew(row->ra), Sb = Skew(row->rb);
+  const double m = (A.inv_mass > 0 ? A.inv_mass : 0) + (B.inv_mass > 0 ? B.inv_mass : 0);
+  const Mat3 Kpp = m * Mat3::Identity() - Sa * Ia * Sa - Sb * Ib * Sb;
+  const Vec3 Kpc = -(Sa * Ia + Sb * Ib) * u;
+  const double Kcc = u.dot((Ia + Ib) * u);
+  if (Kcc <= 0) return false;
+  row->p.setZero();
+  if (Kpc.squaredNorm() > 0) {
+    const Eigen::LDLT<Mat3> ldlt(Kpp);
+    if (ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0).all()) {
+      row->p = -ldlt.solve(Kpc);
+    }
+  }
+  row->k = Kcc + Kpc.dot(row->p);
+  return row->k > 1e-12 * Kcc;
+}
+
+// The swing impulse `lambda` u with its point impulse (ConeRow).
+void ApplyConeImpulse(SolverBody& A, SolverBody& B, const Vec3& u, const ConeRow& row,
+                      double lambda) {
+  ApplyAngularImpulse(A, B, lambda * u);
+  ApplyImpulse(A, row.ra, B, row.rb, lambda * row.p);
+}
+
+// The cone row C = cone - swing >= 0: speculative while C > 0, soft when violated and
+// use_bias, as SolveUnilateral, with the swing's effective mass through the point.
+template <typename J>
+void SolveCone(const J& j, SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
+               bool use_bias, const Softness& soft, double* lambda) {
+  ConeRow row;
+  if (!MakeConeRow(j, A, B, u, &row)) return;
+  double bias = 0, mass_scale = 1, impulse_scale = 0;
+  if (C > 0) {
+    bias = C / h;
+  } else if (use_bias) {
+    bias = soft.bias_rate * C;
+    mass_scale = soft.mass_scale;
+    impulse_scale = soft.impulse_scale;
+  }
+  const double cdot = u.dot(B.w - A.w);
+  const double d = -mass_scale * (cdot + bias) / row.k - impulse_scale * *lambda;
+  const double next = std::max(*lambda + d, 0.0);
+  const double applied = next - *lambda;
+  *lambda = next;
+  if (applied != 0) ApplyConeImpulse(A, B, u, row, applied);
+}
 
 // The bilateral rows of joint j solved together: the point (the anchors coincide; the impulse
 // acts at their midpoint on both bodies) and N angular rows (N = 2: the hinge's rotations off
@@ -248,7 +317,10 @@ void JointSolver::WarmStart(std::vector<SolverBody>* bodies,
     if (j.type == JointType::kBall && imp.cone_impulse != 0) {
       double angle;
       Vec3 u;
-      if (SwingOf(j, A, B, &angle, &u)) L += imp.cone_impulse * u;
+      ConeRow row;
+      if (SwingOf(j, A, B, &angle, &u) && MakeConeRow(j, A, B, u, &row)) {
+        ApplyConeImpulse(A, B, u, row, imp.cone_impulse);
+      }
     }
     if (L.squaredNorm() != 0) ApplyAngularImpulse(A, B, L);
     if (imp.linear.squaredNorm() != 0) {
@@ -287,7 +359,7 @@ void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias
       double angle;
       Vec3 u;
       if (SwingOf(j, A, B, &angle, &u)) {
-        SolveUnilateral(A, B, u, j.cone - angle, h, use_bias, soft, &imp.cone_impulse);
+        SolveCone(j, A, B, u, j.cone - angle, h, use_bias, soft, &imp.cone_impulse);
       } else {
         imp.cone_impulse = 0;
       }

@@ -136,6 +136,42 @@ TEST(joints, BallSwingStaysInsideItsCone) {
   EXPECT_LT(max_swing, DegToRad(20.5));
 }
 
+// A small ball (radius 5 cm) on a ball joint 1 m from a static anchor, thrown at 3 m/s across
+// the tether against a 100 degree cone, in zero gravity and in gravity (20 cm out, to reach
+// the cone): the swing (the angle of anchor -> ball from its direction at t = 0) stops at
+// the cone. Its inertia about its own centre is 1/1000 of m L^2: the cone row solved as a
+// bare couple let it swing to 104.6 degrees (issue 23.6).
+double BallOnATether(double length, double gravity) {
+  Model m = EmptyModel(3);
+  m.gravity = Vec3(0, -gravity, 0);
+  m.bodies.push_back(StaticSphere("pivot", 0.05, Vec3(0, 0, 0)));
+  Body bob = SphereBody("bob", 0.05, Vec3(0, -length, 0));
+  bob.velocity = Vec3(3, 0, 0);
+  m.bodies.push_back(bob);
+  Joint j = MakeJoint(JointType::kBall, 0, 1, Vec3(0, 0, 0));
+  j.cone = DegToRad(100);
+  m.joints.push_back(j);
+  World w(m);
+  double max_swing = 0, max_sep = 0;
+  Advance(w, 3, [&](const World& world) {
+    const Vec3 to_bob = world.state().bodies[1].x.normalized();  // anchor -> ball
+    max_swing = std::max(max_swing, std::acos(std::clamp(-to_bob.y(), -1.0, 1.0)));
+    max_sep = std::max(max_sep, world.JointAnchorSeparation(0));
+  });
+  std::printf("ball on a %.1f m tether at 3 m/s, g %.2f, cone 100 deg: max swing %.3f deg, "
+              "anchors %.2f mm apart at most\n", length, gravity, RadToDeg(max_swing), 1e3 * max_sep);
+  EXPECT_LT(max_sep, 1e-3);
+  return max_swing;
+}
+
+TEST(joints, BallConeHoldsAFastSwing) {
+  for (const auto& [length, gravity] : {std::pair{1.0, 0.0}, std::pair{0.2, kG}}) {
+    const double swing = BallOnATether(length, gravity);
+    EXPECT_GT(swing, DegToRad(98)) << length;  // it reached the cone
+    EXPECT_LT(swing, DegToRad(100.5)) << length;
+  }
+}
+
 // Zero gravity: three bodies joined by a limited hinge and a ball joint with a cone, spinning
 // and tumbling: total momentum and angular momentum about the centre of mass stay put.
 TEST(joints, JointsConserveMomentumInZeroGravity) {
