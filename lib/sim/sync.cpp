@@ -73,7 +73,10 @@ void World::ApplySyncGroups() {
       const double held = std::max(before, std::min(u, limit));
       if (held == u) continue;
       u = held;
-      if (translation) {
+      if (translation && RotationFollowsTranslation(i)) {
+        // Its rotation in step (sync: translation) follows the held target.
+        FollowTranslation(i, group_prev_[2 * i + 1]);
+      } else if (translation) {
         // The guided point and the path are those of this timestep's Target: path_dist stands.
         EvaluateTranslationTarget(i, GuidedPosition(i), /*nearest=*/false);
       } else {

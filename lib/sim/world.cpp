@@ -375,12 +375,15 @@ void World::Sense(size_t i) {
 
 // Targets (section 3): each moves forward along its path to stay at the basic distance
 // (angle) from the body, and waits while the body is farther. The rotation target comes first:
-// the translation target is measured from the guided point, which depends on it. A disabled
-// actuator's target waits where it is (docs/guidance.md, "Scripts").
+// the translation target is measured from the guided point, which depends on it. A rotation in
+// step with its translation (sync: translation) comes after it instead, so that it follows
+// the translation target of this timestep (FollowTranslation). A disabled actuator's target
+// waits where it is (docs/guidance.md, "Scripts").
 void World::Target(size_t i) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = compiled_.model.bodies[i];
-  if (g.has_rotation) {
+  const bool follows = RotationFollowsTranslation(i);
+  if (g.has_rotation && !follows) {
     const RotationActuator& ra = *body.rotation_actuator;
     const QuatSpline& path = *CurrentRotationPath(i);
     const Quat frame = ra.relative_to_index >= 0
@@ -391,18 +394,8 @@ void World::Target(size_t i) {
       // Disabled: the target stays.
     } else if (ra.face_path) {
       // face_path: the orientation heading along the translation path at the translation
-      // target (of the previous timestep, as sync: translation), math/path_frame.h.
+      // target (of the previous timestep), math/path_frame.h.
       g.target_ru = std::max(g.target_ru, g.target_u);
-    } else if (ra.sync == RotationSync::kTranslation) {
-      // sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation
-      // key i, so the parameter follows the translation target's (of the previous timestep:
-      // that target is found next, from the guided point, which depends on this one). It
-      // still waits while the body's orientation lags more than the basic angle behind, and
-      // never goes back. The timed drive follows the timed translation target alone.
-      const double own = ra.timed_arrival
-                             ? g.target_u
-                             : AdvanceRotationTarget(path, g.target_ru, frame, q, g.basic_angle).u;
-      g.target_ru = std::max(g.target_ru, std::min(own, g.target_u));
     } else {
       // render --compare timed: the clock's target, which never waits (control/target.h).
       g.target_ru = ra.timed_arrival
@@ -422,6 +415,39 @@ void World::Target(size_t i) {
     }
     EvaluateTranslationTarget(i, x);
   }
+  if (follows) FollowTranslation(i, g.target_ru);
+}
+
+bool World::RotationFollowsTranslation(size_t i) const {
+  const GuidanceState& g = state_.guidance[i];
+  if (!g.has_rotation || !g.has_translation) return false;
+  const RotationActuator& ra = *compiled_.model.bodies[i].rotation_actuator;
+  return !ra.face_path && ra.sync == RotationSync::kTranslation;
+}
+
+// sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation key i,
+// so the rotation parameter follows the translation target's of this timestep. It still waits
+// while the body's orientation lags more than the basic angle behind, and never goes back
+// below `floor` (where it was before this timestep). The timed drive follows the timed
+// translation target alone. The translation target was found from the guided point of the
+// previous rotation target (a body whose centre of mass is on its frame origin has no such
+// dependence); its distance to the path is measured again from the guided point of the new one.
+void World::FollowTranslation(size_t i, double floor) {
+  GuidanceState& g = state_.guidance[i];
+  const Body& body = compiled_.model.bodies[i];
+  const RotationActuator& ra = *body.rotation_actuator;
+  if (g.rotation_on) {
+    const Quat frame = ra.relative_to_index >= 0
+                           ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
+                           : Quat::Identity();
+    const double own =
+        ra.timed_arrival ? g.target_u
+                         : AdvanceRotationTarget(*CurrentRotationPath(i), floor, frame,
+                                                 state_.bodies[i].q, g.basic_angle).u;
+    g.target_ru = std::max(floor, std::min(own, g.target_u));
+  }
+  EvaluateRotationTarget(i);
+  EvaluateTranslationTarget(i, GuidedPosition(i));
 }
 
 // The rotation target's orientation at its parameter target_ru, its error and settling.

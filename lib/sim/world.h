@@ -243,6 +243,8 @@ class World {
   // timestep, and the scripts' events and actions at the timestep boundary.
   void ApplySyncGroups();
   void EvaluateTranslationTarget(size_t i, const Vec3& x, bool nearest = true);
+  bool RotationFollowsTranslation(size_t i) const;
+  void FollowTranslation(size_t i, double floor);
   void EvaluateRotationTarget(size_t i);
   void RunScripts();
   bool EventHolds(size_t script, const ScriptTransition& t, int slot) const;

@@ -65,31 +65,32 @@ TEST(RotationSync, KeyIBelongsToTranslationKeyI) {
   const Model alone_model = Shot(RotationSync::kNone, false);  // a World keeps its Model's address
   World alone(alone_model);
   EXPECT_EQ(RotationParamWhenTranslationReaches(alone, 1.0), 2.0);
-  // In step: at key 1 too, within the one timestep it trails by (5 m/s x 0.02 s = 0.1 m of
-  // a 4 m interval: 0.025 in parameter).
+  // In step: at key 1 too, in the same timestep (it used to trail by one: 5 m/s x 0.02 s =
+  // 0.1 m of a 4 m interval, 0.025 in parameter).
   const Model synced_model = Shot(RotationSync::kTranslation, false);
   World synced(synced_model);
   const double ru = RotationParamWhenTranslationReaches(synced, 1.0);
-  EXPECT_LE(ru, 1.0);
-  EXPECT_GT(ru, 1.0 - 0.03);
+  EXPECT_EQ(ru, synced.state().guidance[0].target_u);
+  EXPECT_GE(ru, 1.0);
   // And the body faces key 1's orientation there: within the basic angle.
   EXPECT_LT(QuatAngleBetween(synced.state().bodies[0].q, Yaw(90)), DegToRad(30));
 }
 
-// At every step the rotation parameter is the translation's of the step before, while the
-// body keeps up; never ahead of it, never backward.
+// At every step the rotation parameter is the translation's of the same step, while the
+// body keeps up (it used to be the translation's of the step before); never backward.
 TEST(RotationSync, TheParameterFollowsTheTranslationTarget) {
   const Model m = Shot(RotationSync::kTranslation, false);
   World w(m);
-  double previous_u = w.state().guidance[0].target_u, previous_ru = w.state().guidance[0].target_ru;
+  EXPECT_EQ(w.state().guidance[0].target_ru, w.state().guidance[0].target_u);  // t = 0 too
+  EXPECT_GT(w.state().guidance[0].target_u, 0);
+  double previous_ru = w.state().guidance[0].target_ru;
   int followed = 0;
   for (int n = 0; n < 150; ++n) {
     w.Step();
     const GuidanceState& g = w.state().guidance[0];
-    EXPECT_LE(g.target_ru, previous_u + 1e-15) << "step " << n;
+    EXPECT_LE(g.target_ru, g.target_u) << "step " << n;
     EXPECT_GE(g.target_ru, previous_ru) << "step " << n;
-    followed += g.target_ru == previous_u;
-    previous_u = g.target_u;
+    followed += g.target_ru == g.target_u;
     previous_ru = g.target_ru;
   }
   // 50 N m turns the 1 kg ball's 0.016 kg m^2 at will: it keeps up at every step.
