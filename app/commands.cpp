@@ -207,6 +207,7 @@ int RunCheck(const CheckArgs& args) {
   // Parameters that predict trouble: advice on stderr, still exit 0.
   std::fflush(stdout);
   for (const Diagnostic& d : Advise(m)) std::cerr << FormatWarning(d) << "\n";
+  for (const Diagnostic& d : Notes(m)) std::cerr << FormatNote(d) << "\n";
   return kExitOk;
 }
 

@@ -36,6 +36,7 @@ std::string FormatAll(const std::vector<Diagnostic>& items, int total, const cha
 std::string FormatDiagnostic(const Diagnostic& d) { return Format(d, "error"); }
 
 std::string FormatWarning(const Diagnostic& d) { return Format(d, "warning"); }
+std::string FormatNote(const Diagnostic& d) { return Format(d, "note"); }
 
 void Diagnostics::Error(const FileLoc& loc, std::string message) {
   ++total_;

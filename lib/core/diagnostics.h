@@ -24,6 +24,8 @@ struct Diagnostic {
 std::string FormatDiagnostic(const Diagnostic& d);
 // Formats `file:line:col: warning: message` (omitting unknown parts).
 std::string FormatWarning(const Diagnostic& d);
+// Formats `file:line:col: note: message` (omitting unknown parts).
+std::string FormatNote(const Diagnostic& d);
 
 // A list of errors, capped at kMaxErrors (further ones are counted, not stored), and a
 // separate list of warnings, capped at kMaxWarnings.

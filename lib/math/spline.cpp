@@ -226,9 +226,36 @@ Quat QuatSpline::Slerp(const Quat& q1, const Quat& q2, double t) {
   return q1 * e;
 }
 
-QuatSpline::QuatSpline(std::vector<Quat> keys, bool loop) : keys_(std::move(keys)), loop_(loop) {
+QuatSpline::QuatSpline(std::vector<Quat> keys, bool loop, const std::vector<Vec3>& turns)
+    : coarse_(std::move(keys)), loop_(loop) {
+  if (coarse_.size() < 2) throw std::invalid_argument("QuatSpline: needs at least 2 keys");
+  for (Quat& q : coarse_) q.normalize();
+  // Intervals turned as written past 180 degrees: their pieces' keys go in between.
+  const int intervals = static_cast<int>(loop_ ? coarse_.size() : coarse_.size() - 1);
+  bool split = false;
+  for (size_t i = 0; i < turns.size() && static_cast<int>(i) < intervals; ++i) {
+    split = split || turns[i].norm() >= kPi;
+  }
+  keys_.clear();
+  if (split) {
+    for (int i = 0; i < static_cast<int>(coarse_.size()); ++i) {
+      first_.push_back(static_cast<int>(keys_.size()));
+      keys_.push_back(coarse_[static_cast<size_t>(i)]);
+      if (i >= intervals) break;
+      const Vec3 turn =
+          static_cast<size_t>(i) < turns.size() ? turns[static_cast<size_t>(i)] : Vec3::Zero();
+      const int m = PiecesFor(turn.norm());
+      pieces_.push_back(m);
+      for (int j = 1; j < m; ++j) {
+        keys_.push_back(QuatFromRotationVector(turn * (static_cast<double>(j) / m)) *
+                        coarse_[static_cast<size_t>(i)]);
+      }
+    }
+    first_.resize(static_cast<size_t>(intervals));
+  } else {
+    keys_ = coarse_;
+  }
   const int k = static_cast<int>(keys_.size());
-  if (k < 2) throw std::invalid_argument("QuatSpline: needs at least 2 keys");
   for (int i = 0; i < k; ++i) {
     keys_[i].normalize();
     if (i > 0 && keys_[i].dot(keys_[i - 1]) < 0) keys_[i].coeffs() = -keys_[i].coeffs();
@@ -254,7 +281,21 @@ QuatSpline::QuatSpline(std::vector<Quat> keys, bool loop) : keys_(std::move(keys
   }
 }
 
+int QuatSpline::PiecesFor(double angle) {
+  if (!(angle >= kPi)) return 1;
+  return std::max(2, static_cast<int>(std::ceil(angle / (2 * kPi / 3) - 1e-9)));
+}
+
+int QuatSpline::Pieces(int interval) const {
+  return pieces_.empty() ? 1 : pieces_[static_cast<size_t>(interval)];
+}
+
 Quat QuatSpline::Eval(double u) const {
+  if (!pieces_.empty()) {  // the file's key units to the spline's, over the pieces
+    double s;
+    const int i = LocateIn(u, static_cast<int>(pieces_.size()), loop_, &s);
+    u = first_[static_cast<size_t>(i)] + s * pieces_[static_cast<size_t>(i)];
+  }
   double s;
   const auto& q = seg_[LocateIn(u, static_cast<int>(seg_.size()), loop_, &s)];
   const Quat q10 = Slerp(q[0], q[1], s + 1);
@@ -266,7 +307,7 @@ Quat QuatSpline::Eval(double u) const {
 }
 
 double QuatSpline::MaxParam() const {
-  return loop_ ? static_cast<double>(keys_.size()) : static_cast<double>(keys_.size() - 1);
+  return loop_ ? static_cast<double>(coarse_.size()) : static_cast<double>(coarse_.size() - 1);
 }
 
 }  // namespace guidesim

@@ -71,20 +71,38 @@ class CardinalSpline {
 class QuatSpline {
  public:
   // keys: >= 2 unit quaternions; each is flipped to the hemisphere of the previous one so the
-  // path takes the short way.
-  QuatSpline(std::vector<Quat> keys, bool loop);
+  // path takes the short way. `turns` (empty, or one per interval: key i to key i + 1) are
+  // rotation vectors (axis x angle, unit: rad) to turn as written instead, for keys about one
+  // axis (docs/scene-format.md, "Rotation keys"): keys[i + 1] = exp(turns[i]) keys[i] up to
+  // sign; a zero vector takes the short way. An interval turning |turns[i]| >= pi is split
+  // into PiecesFor(|turns[i]|) equal pieces about that axis, each at most 120 degrees (under
+  // 180 with room to spare, so no piece is near the half turn where the short way is
+  // ambiguous), as keys of the spline between keys i and i + 1; the parameter keeps the file's key units
+  // (key i at u = i), spread evenly over the pieces. Without such a turn the spline is the
+  // plain one, bit for bit.
+  QuatSpline(std::vector<Quat> keys, bool loop, const std::vector<Vec3>& turns = {});
+
+  // The pieces interval i is split into (1: not split).
+  int Pieces(int interval) const;
+  // The pieces a turn of `angle` (unit: rad) is split into: 1 under pi, else
+  // ceil(angle / (2 pi / 3)) (237 degrees: 2, 720: 6).
+  static int PiecesFor(double angle);
 
   Quat Eval(double u) const;
   double MaxParam() const;
   bool loop() const { return loop_; }
-  const std::vector<Quat>& keys() const { return keys_; }
+  const std::vector<Quat>& keys() const { return coarse_; }
 
   // Great-circle slerp, q1 (q1^-1 q2)^t, valid (extrapolating) for any t; no hemisphere flip.
   static Quat Slerp(const Quat& q1, const Quat& q2, double t);
 
  private:
-  std::vector<Quat> keys_;
+  std::vector<Quat> coarse_;      // the keys as given (normalized)
+  std::vector<Quat> keys_;        // the spline's keys: coarse_ with the pieces' keys between
   bool loop_;
+  // Per interval of coarse_: the index of its first key in keys_ and its pieces; empty when
+  // nothing is split (keys_ == coarse_, u maps to itself).
+  std::vector<int> first_, pieces_;
   // Per segment: q00, q01, q02, q03, in consistent hemispheres.
   std::vector<std::array<Quat, 4>> seg_;
 };

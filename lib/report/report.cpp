@@ -25,7 +25,7 @@ double PathArcLength(const TranslationActuator& actuator) {
 }
 
 double PathArcLength(const RotationActuator& actuator) {
-  const QuatSpline path(actuator.keys, actuator.loop);
+  const QuatSpline path(actuator.keys, actuator.loop, actuator.turns);
   return PathAngle(path, path.MaxParam());
 }
 
@@ -268,7 +268,7 @@ struct ReportBuilder::Impl {
         r.r.alpha = ra.alpha;
         r.r.basic = ra.basic_angle;
         r.r.loop = ra.loop;
-        const QuatSpline path(ra.keys, ra.loop);
+        const QuatSpline path(ra.keys, ra.loop, ra.turns);
         r.max_param = path.MaxParam();
         r.r.path_length = PathArcLength(ra);
         r.r.cruise_speed = dt > 0 ? ra.alpha * ra.basic_angle / dt : 0;

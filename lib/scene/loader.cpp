@@ -184,7 +184,8 @@ class SceneReader {
   // hull shapes; reports unreadable, empty and flat meshes, and open meshes on dynamic bodies.
   bool LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc, const std::string& file,
                         bool is_visual, const ShapeContext& ctx, MeshRef& out);
-  bool ReadRotation(const Val& v, Quat& out);
+  // `written` (if given): the {axis, angle} as written, or none for a quaternion.
+  bool ReadRotation(const Val& v, Quat& out, std::optional<WrittenRotation>* written = nullptr);
   void ReadVisual(const Val& v, const FileLoc& key_loc, Body& body);
   void ReadActuators(const Val& v, Body& body, size_t body_index);
   // `loop`: the rotation's own `loop` key, if given (it must be the translation's).
@@ -1321,7 +1322,8 @@ bool SceneReader::LoadMeshGeometry(const Val& v, const FileLoc& mesh_loc,
   return true;
 }
 
-bool SceneReader::ReadRotation(const Val& v, Quat& out) {
+bool SceneReader::ReadRotation(const Val& v, Quat& out, std::optional<WrittenRotation>* written) {
+  if (written) written->reset();
   MapView map(r_, v, {"axis", "angle", "quaternion"});
   if (!map.ok()) return false;
   const MapView::Entry* axis = map.Find("axis");
@@ -1373,6 +1375,7 @@ bool SceneReader::ReadRotation(const Val& v, Quat& out) {
   if (!axis_ok || !angle_ok) return false;
   WarnIfRadians(*angle_val, deg);
   out = Quat(Eigen::AngleAxisd(DegToRad(deg), a));
+  if (written) *written = WrittenRotation{a.normalized(), DegToRad(deg)};
   return true;
 }
 
@@ -1472,10 +1475,18 @@ void SceneReader::ReadActuators(const Val& v, Body& body, size_t body_index) {
             r_.Error(*x, "must have at least 2 orientations (got " +
                              std::to_string(items->size()) + ")");
           }
+          std::vector<std::optional<WrittenRotation>> written;
           for (const Val& item : *items) {
             Quat q = Quat::Identity();
-            if (ReadRotation(item, q)) a.keys.push_back(q);
+            std::optional<WrittenRotation> w;
+            if (ReadRotation(item, q, &w)) {
+              a.keys.push_back(q);
+              a.key_locs.push_back(item.loc);
+              written.push_back(w);
+            }
           }
+          // Keys about one axis turn as written (docs/scene-format.md, "Rotation keys").
+          a.turns = WrittenTurns(written);
         }
       }
       if (auto x = t.Get("sync"); x && a.face_path) {
@@ -2157,14 +2168,18 @@ bool SceneReader::ReadSetPath(const Val& v, ScriptAction& out) {
                             std::to_string(items->size()) + ")");
         ok = false;
       }
+      std::vector<std::optional<WrittenRotation>> written;
       for (const Val& item : *items) {
         Quat q = Quat::Identity();
-        if (ReadRotation(item, q)) {
+        std::optional<WrittenRotation> w;
+        if (ReadRotation(item, q, &w)) {
           out.rotation_keys.push_back(q);
+          written.push_back(w);
         } else {
           ok = false;
         }
       }
+      out.rotation_turns = WrittenTurns(written);
       // sync: translation: key i still belongs to translation key i.
       if (ok && ra.sync == RotationSync::kTranslation && b.translation) {
         if (out.rotation_keys.size() != b.translation->keys.size()) {

@@ -70,4 +70,25 @@ std::optional<Diagnostic> CheckCsvRows(const Model& model) {
                         " rows (shorten the duration or lengthen the timestep)"};
 }
 
+std::vector<Vec3> WrittenTurns(const std::vector<std::optional<WrittenRotation>>& keys) {
+  std::vector<Vec3> turns;
+  for (size_t i = 0; i + 1 < keys.size(); ++i) {
+    Vec3 turn = Vec3::Zero();
+    if (keys[i] && keys[i + 1]) {
+      const WrittenRotation& a = *keys[i];
+      WrittenRotation b = *keys[i + 1];
+      // A 0 angle is about any axis: the other key's.
+      const Vec3 axis = a.angle != 0 ? a.axis : b.axis;
+      if (b.angle == 0) b.axis = axis;
+      if (b.axis.dot(axis) < 0) {  // the same axis the other way: -axis, -angle
+        b.axis = -b.axis;
+        b.angle = -b.angle;
+      }
+      if (axis.cross(b.axis).norm() < 1e-9) turn = axis * (b.angle - a.angle);
+    }
+    turns.push_back(turn);
+  }
+  return turns;
+}
+
 }  // namespace guidesim

@@ -135,6 +135,11 @@ struct RotationActuator {
   std::string relative_to;       // empty, or a body name
   int relative_to_index = -1;    // index into Model::bodies, -1 if none
   std::vector<Quat> keys;        // orientations (worldFromBody, or relative)
+  // Per key interval (key i to key i + 1; a loop's closing one takes the short way): the
+  // rotation vector turned as written when both keys are {axis, angle} about one axis (a 0
+  // angle is about any), else zero, the short way (WrittenTurns; unit: rad). Empty: all short.
+  std::vector<Vec3> turns;
+  std::vector<FileLoc> key_locs; // each key's place in the file (check's notes)
   // sync: translation: key i belongs to translation key i; the target's parameter follows the
   // translation target's (never more than basic_angle ahead of the body).
   RotationSync sync = RotationSync::kNone;
@@ -147,6 +152,19 @@ struct RotationActuator {
   bool enabled = true;           // as TranslationActuator::enabled
   FileLoc loc;
 };
+
+// A rotation key as the file wrote it: {axis, angle} (axis unit, angle in rad); none for a
+// {quaternion} key.
+struct WrittenRotation {
+  Vec3 axis{0, 0, 1};
+  double angle = 0;
+};
+
+// Rotation keys turn as written about one axis (docs/scene-format.md, "Rotation keys"): per
+// interval i (key i to key i + 1, open path), the rotation vector axis x (angle[i + 1] -
+// angle[i]) when both keys are written about the same axis (either direction; a key of angle
+// 0 is about any axis), else zero: the short way (keys about different axes, quaternions).
+std::vector<Vec3> WrittenTurns(const std::vector<std::optional<WrittenRotation>>& keys);
 
 struct Visual {
   MeshRef mesh;
@@ -315,6 +333,7 @@ struct ScriptAction {
   // CompiledModel::script_paths / script_rotation_paths, in file order.
   std::vector<Vec3> keys;
   std::vector<Quat> rotation_keys;
+  std::vector<Vec3> rotation_turns;  // as RotationActuator::turns
   double tension = 0;
   bool loop = false;
   int slot = -1;

@@ -65,7 +65,7 @@ std::vector<Diagnostic> Advise(const Model& model) {
       const double cruise = ra.alpha * ra.basic_angle / dt;
       // sync: translation: its progress is the translation's (warned about above).
       if (!ra.loop && ra.sync == RotationSync::kNone && cruise > 0 && available > 0) {
-        const QuatSpline path(ra.keys, ra.loop);
+        const QuatSpline path(ra.keys, ra.loop, ra.turns);
         const double angle = PathAngle(path, path.MaxParam());
         if (angle / cruise > available) {
           out.push_back({ra.loc, "body '" + b.name + "': at its cruise speed alpha x " +
@@ -98,6 +98,46 @@ std::vector<Diagnostic> Advise(const Model& model) {
                            std::to_string(FleshContacts::kMaxSubsteps) +
                            " allowed: it would be made softer for those timesteps (lower the "
                            "stiffness or the timestep)"});
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<Diagnostic> Notes(const Model& model) {
+  std::vector<Diagnostic> out;
+  auto note = [&](const std::string& who, const std::vector<Vec3>& turns,
+                  const std::vector<FileLoc>& locs, const FileLoc& fallback) {
+    for (size_t i = 0; i < turns.size(); ++i) {
+      const double angle = turns[i].norm();
+      if (!(angle > kPi)) continue;
+      const Vec3 axis = turns[i] / angle;
+      const double deg = RadToDeg(angle);
+      const int pieces = QuatSpline::PiecesFor(angle);
+      double short_way = std::abs(RadToDeg(std::remainder(angle, 2 * kPi)));
+      if (short_way < 1e-9) short_way = 0;  // whole turns: the short way stays put
+      char what[320];
+      std::snprintf(what, sizeof what,
+                    "%s: rotation key %zu turns %s degrees about [%s, %s, %s] from key %zu, as "
+                    "written (in %d pieces), not the short way (%s degrees)",
+                    who.c_str(), i + 1, G(deg).c_str(), G(axis.x()).c_str(), G(axis.y()).c_str(),
+                    G(axis.z()).c_str(), i, pieces, G(short_way).c_str());
+      out.push_back({i + 1 < locs.size() ? locs[i + 1] : fallback, what});
+    }
+  };
+  for (const Body& b : model.bodies) {
+    if (b.rotation_actuator) {
+      note("body '" + b.name + "'", b.rotation_actuator->turns, b.rotation_actuator->key_locs,
+           b.rotation_actuator->loc);
+    }
+  }
+  for (const Script& sc : model.scripts) {
+    for (const ScriptStateDef& st : sc.states) {
+      for (const ScriptAction& a : st.enter) {
+        if (a.kind != ScriptAction::Kind::kSetPath || a.rotation_turns.empty()) continue;
+        note("script '" + sc.name + "': set_path of body '" +
+                 model.bodies[static_cast<size_t>(a.actuator.body)].name + "'",
+             a.rotation_turns, {}, a.loc);
       }
     }
   }

@@ -18,4 +18,10 @@ namespace guidesim {
 //   substeps than the step allows (FleshContacts::kMaxSubsteps), so it would be softened.
 std::vector<Diagnostic> Advise(const Model& model);
 
+// What `guidesim check` notes, at the value's line: facts of a valid scene worth knowing, that
+// are not trouble. A rotation key that turns more than 180 degrees from the key before it
+// (keys about one axis turn as written, docs/scene-format.md "Rotation keys"): it is said
+// where, how far, about which axis, and the short way it does not take.
+std::vector<Diagnostic> Notes(const Model& model);
+
 }  // namespace guidesim

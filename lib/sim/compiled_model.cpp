@@ -160,7 +160,8 @@ CompiledModel::CompiledModel(const Model& m)
       paths[i].emplace(body.translation->keys, body.translation->tension, body.translation->loop);
     }
     if (body.rotation_actuator) {
-      rotation_paths[i].emplace(body.rotation_actuator->keys, body.rotation_actuator->loop);
+      rotation_paths[i].emplace(body.rotation_actuator->keys, body.rotation_actuator->loop,
+                                body.rotation_actuator->turns);
     }
   }
   // The scripts: their set_path paths, and the transitions' slots.
@@ -175,7 +176,7 @@ CompiledModel::CompiledModel(const Model& m)
         if (a.actuator.kind == ActuatorKind::kTranslation) {
           script_paths.emplace_back(a.keys, a.tension, a.loop);
         } else {
-          script_rotation_paths.emplace_back(a.rotation_keys, a.loop);
+          script_rotation_paths.emplace_back(a.rotation_keys, a.loop, a.rotation_turns);
         }
       }
       for (const ScriptTransition& t : st.transitions) {

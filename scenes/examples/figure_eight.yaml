@@ -35,4 +35,4 @@ bodies:
           - {axis: [0, 1, 0], angle: 45}
           - {axis: [0, 1, 0], angle: -45}
           - {axis: [0, 1, 0], angle: -135}
-          - {axis: [0, 1, 0], angle: 135}
+          - {axis: [0, 1, 0], angle: -225}   # -90 more (keys about one axis turn as written)

@@ -346,3 +346,66 @@ TEST(spline, QuatLoopWraps) {
 
 }  // namespace
 }  // namespace guidesim
+
+namespace guidesim {
+namespace {
+
+// The signed angle the spline turns about `axis` from u = 0 to its end, summed over small
+// steps (each the short way between neighbouring samples).
+double TurnedAbout(const QuatSpline& s, const Vec3& axis, int steps = 4000) {
+  double total = 0;
+  Quat prev = s.Eval(0);
+  for (int k = 1; k <= steps; ++k) {
+    const Quat q = s.Eval(s.MaxParam() * k / steps);
+    const Vec3 r = RotationVectorFromQuat(q * prev.conjugate());
+    total += r.dot(axis);
+    prev = q;
+  }
+  return total;
+}
+
+// Keys about one axis turn as written (issue 23.6): 0 then 237 degrees turns 237 (the short
+// way is 123 the other way round), 0 then 720 turns twice, each about the same axis, with the
+// parameter in the file's key units (key 1 at u = 1) and the keys themselves on the path.
+TEST(QuatSplineTurns, KeysAboutOneAxisTurnAsWritten) {
+  const Vec3 z = Vec3::UnitZ();
+  for (const double deg : {237.0, 720.0, -400.0, 180.0}) {
+    const std::vector<Quat> keys = {AxisAngle(z, 0), AxisAngle(z, deg)};
+    const QuatSpline s(keys, false, {z * DegToRad(deg)});
+    EXPECT_EQ(s.MaxParam(), 1.0);
+    EXPECT_EQ(s.Pieces(0), deg == 237 ? 2 : deg == 720 ? 6 : deg == -400 ? 4 : 2) << deg;
+    EXPECT_NEAR(RadToDeg(TurnedAbout(s, z)), deg, 1e-6) << deg;
+    EXPECT_LT(QuatAngleBetween(s.Eval(1), keys[1]), 1e-12) << deg;
+    // Even pieces, evenly spread: half way is half the turn.
+    EXPECT_LT(QuatAngleBetween(s.Eval(0.5), AxisAngle(z, deg / 2)), 1e-9) << deg;
+    // It never leaves the axis.
+    for (int k = 0; k <= 100; ++k) {
+      const Vec3 r = RotationVectorFromQuat(s.Eval(k / 100.0));
+      EXPECT_LT(r.cross(z).norm(), 1e-9) << deg << " at " << k;
+    }
+  }
+  // Three keys, 0, 237, 300: 237 then 63 more, 300 in all, key 1 at u = 1.
+  const std::vector<Quat> keys = {AxisAngle(z, 0), AxisAngle(z, 237), AxisAngle(z, 300)};
+  const QuatSpline s(keys, false, {z * DegToRad(237), z * DegToRad(63)});
+  EXPECT_NEAR(RadToDeg(TurnedAbout(s, z)), 300, 1e-6);
+  EXPECT_LT(QuatAngleBetween(s.Eval(1), keys[1]), 1e-12);
+  EXPECT_EQ(s.Pieces(1), 1);
+}
+
+// No turn past 180 degrees (or none given): the plain spline, bit for bit, the short way.
+TEST(QuatSplineTurns, OtherwiseTheShortWay) {
+  const std::vector<Quat> keys = {AxisAngle(Vec3(1, 0, 0), 10), AxisAngle(Vec3(0, 1, 0), 300),
+                                  AxisAngle(Vec3(0, 1, 1), 45)};
+  const QuatSpline plain(keys, false), zero(keys, false, {Vec3::Zero(), Vec3::Zero()});
+  for (int k = 0; k <= 40; ++k) {
+    const Quat a = plain.Eval(k / 20.0), b = zero.Eval(k / 20.0);
+    EXPECT_EQ(a.coeffs(), b.coeffs()) << k;
+  }
+  // About one axis, 0 then 237 without the turn: 123 degrees the other way.
+  const Vec3 z = Vec3::UnitZ();
+  const QuatSpline short_way({AxisAngle(z, 0), AxisAngle(z, 237)}, false);
+  EXPECT_NEAR(RadToDeg(TurnedAbout(short_way, z)), -123, 1e-6);
+}
+
+}  // namespace
+}  // namespace guidesim

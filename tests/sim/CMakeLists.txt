@@ -22,3 +22,4 @@ guidesim_test(sim_sync_group_test SOURCES sync_group_test.cpp LIBS guidesim_sim 
 guidesim_test(sim_script_test SOURCES script_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_limits_test SOURCES limits_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_support_test SOURCES support_test.cpp LIBS guidesim_sim guidesim_scene)
+guidesim_test(sim_rotation_keys_test SOURCES rotation_keys_test.cpp LIBS guidesim_sim guidesim_scene)
