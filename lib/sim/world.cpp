@@ -75,6 +75,7 @@ void World::Init() {
   const size_t n = compiled_.model.bodies.size();
   poses_.resize(n);
   touching_.assign(n, 0);
+  supports_.assign(n, {});
   in_contact_.assign(n, 0);
   query_.margins.resize(n);
   motion_margins_.resize(n);
@@ -257,6 +258,18 @@ void World::Guide(bool start) {
     touching_[static_cast<size_t>(p.a)] = 1;
     touching_[static_cast<size_t>(p.b)] = 1;
   }
+  // The supports of the last timestep (see Sense): contacts of its last substep with an
+  // immovable body (static, or of no inverse mass) that pushed, in the solver's order.
+  for (std::vector<Vec3>& s : supports_) s.clear();
+  auto immovable = [&](int j) {
+    const RigidInfo& info = compiled_.info[static_cast<size_t>(j)];
+    return info.is_static || info.inv_mass == 0;
+  };
+  for (const SolverContact& c : solver_.contacts()) {
+    if (!(c.lambda_n > 0)) continue;
+    if (immovable(c.a)) supports_[static_cast<size_t>(c.b)].push_back(c.n);  // n: from a into b
+    if (immovable(c.b)) supports_[static_cast<size_t>(c.a)].push_back(-c.n);
+  }
   // Every body's own targets first, then the sync groups' limit on them, then the actuators
   // (a body's guidance reads no other body's, so this order gives what one pass would).
   const bool groups = !compiled_.model.sync_groups.empty();
@@ -335,6 +348,18 @@ Mat3 World::WorldInertia(size_t i) const {
 // path there is nothing left to follow, so the actuator keeps the compensation it arrived
 // with. A body hovering at its last key touches nothing and goes on learning (gravity, a
 // steady wind); knocked away from the end, or lifted off its support, a body learns again.
+//
+// On a support, on the way too (SenseExternalForce, control/actuator.h): a contact with an
+// immovable body that pushed the body in the last timestep. Along the support's normal the
+// body does not move, so the reading there is the opposite of the actuator's own force, and
+// learning it winds the force up against the support the same way, at every step of the
+// travel (a 5 kg box guided 40 s along a floor at its resting height ended with 41 N of its
+// 49 N weight on its actuator; 1 mm lower, the saturated actuator pressed it into the floor
+// with 120 N). So the sensor learns only in the directions its supports leave free (the
+// friction and the slope's pull along a floor), and what the supports balance of what it has
+// learned (a weight learned in the air, on landing) is theirs: it is not compensated. The
+// end-of-path hold above is the same rule at rest, in every direction (there, static
+// friction answers the actuator along the floor too).
 void World::Sense(size_t i) {
   GuidanceState& g = state_.guidance[i];
   if (!g.predicted) return;
@@ -343,7 +368,7 @@ void World::Sense(size_t i) {
   const double beta = dt / (kSensorTime + dt);
   if (g.has_translation && !g.translation_settled) {
     const Vec3 raw = EstimateExternalForce(compiled_.info[i].mass, state_.bodies[i].x, g.predicted_x, dt, n);
-    g.external_force += beta * (raw - g.external_force);
+    g.external_force = SenseExternalForce(g.external_force, raw, beta, supports_[i]);  // eq 8
   }
   if (g.has_rotation && !g.rotation_settled) {
     const Vec3 raw =
@@ -354,12 +379,15 @@ void World::Sense(size_t i) {
 
 // Targets (section 3): each moves forward along its path to stay at the basic distance
 // (angle) from the body, and waits while the body is farther. The rotation target comes first:
-// the translation target is measured from the guided point, which depends on it. A disabled
-// actuator's target waits where it is (docs/guidance.md, "Scripts").
+// the translation target is measured from the guided point, which depends on it. A rotation in
+// step with its translation (sync: translation) comes after it instead, so that it follows
+// the translation target of this timestep (FollowTranslation). A disabled actuator's target
+// waits where it is (docs/guidance.md, "Scripts").
 void World::Target(size_t i) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = compiled_.model.bodies[i];
-  if (g.has_rotation) {
+  const bool follows = RotationFollowsTranslation(i);
+  if (g.has_rotation && !follows) {
     const RotationActuator& ra = *body.rotation_actuator;
     const QuatSpline& path = *CurrentRotationPath(i);
     const Quat frame = ra.relative_to_index >= 0
@@ -370,18 +398,8 @@ void World::Target(size_t i) {
       // Disabled: the target stays.
     } else if (ra.face_path) {
       // face_path: the orientation heading along the translation path at the translation
-      // target (of the previous timestep, as sync: translation), math/path_frame.h.
+      // target (of the previous timestep), math/path_frame.h.
       g.target_ru = std::max(g.target_ru, g.target_u);
-    } else if (ra.sync == RotationSync::kTranslation) {
-      // sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation
-      // key i, so the parameter follows the translation target's (of the previous timestep:
-      // that target is found next, from the guided point, which depends on this one). It
-      // still waits while the body's orientation lags more than the basic angle behind, and
-      // never goes back. The timed drive follows the timed translation target alone.
-      const double own = ra.timed_arrival
-                             ? g.target_u
-                             : AdvanceRotationTarget(path, g.target_ru, frame, q, g.basic_angle).u;
-      g.target_ru = std::max(g.target_ru, std::min(own, g.target_u));
     } else {
       // render --compare timed: the clock's target, which never waits (control/target.h).
       g.target_ru = ra.timed_arrival
@@ -401,6 +419,39 @@ void World::Target(size_t i) {
     }
     EvaluateTranslationTarget(i, x);
   }
+  if (follows) FollowTranslation(i, g.target_ru);
+}
+
+bool World::RotationFollowsTranslation(size_t i) const {
+  const GuidanceState& g = state_.guidance[i];
+  if (!g.has_rotation || !g.has_translation) return false;
+  const RotationActuator& ra = *compiled_.model.bodies[i].rotation_actuator;
+  return !ra.face_path && ra.sync == RotationSync::kTranslation;
+}
+
+// sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation key i,
+// so the rotation parameter follows the translation target's of this timestep. It still waits
+// while the body's orientation lags more than the basic angle behind, and never goes back
+// below `floor` (where it was before this timestep). The timed drive follows the timed
+// translation target alone. The translation target was found from the guided point of the
+// previous rotation target (a body whose centre of mass is on its frame origin has no such
+// dependence); its distance to the path is measured again from the guided point of the new one.
+void World::FollowTranslation(size_t i, double floor) {
+  GuidanceState& g = state_.guidance[i];
+  const Body& body = compiled_.model.bodies[i];
+  const RotationActuator& ra = *body.rotation_actuator;
+  if (g.rotation_on) {
+    const Quat frame = ra.relative_to_index >= 0
+                           ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
+                           : Quat::Identity();
+    const double own =
+        ra.timed_arrival ? g.target_u
+                         : AdvanceRotationTarget(*CurrentRotationPath(i), floor, frame,
+                                                 state_.bodies[i].q, g.basic_angle).u;
+    g.target_ru = std::max(floor, std::min(own, g.target_u));
+  }
+  EvaluateRotationTarget(i);
+  EvaluateTranslationTarget(i, GuidedPosition(i));
 }
 
 // The rotation target's orientation at its parameter target_ru, its error and settling.
