@@ -999,7 +999,7 @@ constexpr double kSupportBand = 1e-3;
 // triangle, then the one adding the most area outside it. k when none adds anything.
 template <typename Pick>
 size_t NextManifoldPoint(const std::vector<ContactPoint>& p, const size_t* chosen, int count,
-                         const Pick& pick) {
+                         const Pick& pick, double* gain) {
   const size_t k = p.size();
   auto taken = [&](size_t i) {
     for (int c = 0; c < count; ++c) {
@@ -1038,16 +1038,21 @@ size_t NextManifoldPoint(const std::vector<ContactPoint>& p, const size_t* chose
       }
     }
   }
+  *gain = best;
   return best_i;
 }
 
 }  // namespace
 
-// The deepest point first, then the points spanning the largest area. The support (points
-// within kSupportBand of the deepest) is chosen before the speculative points farther apart,
-// which only fill the places it leaves: otherwise a hull resting flat on a plane (the torus:
-// a ring of vertices on the plane, the next ring 11 mm up, inside the margin) is held by one
-// touching point and three points in the air, and sinks and rocks.
+// The deepest point first, then the points spanning the largest area. A point of the support
+// (within kSupportBand of the deepest) is preferred to a speculative one farther up while it
+// spans at least half the distance or area: otherwise a hull resting flat on a plane (the
+// torus: a ring of vertices on the plane, the next ring 11 mm up, inside the margin) is held
+// by one touching point and three points in the air, and sinks and rocks. Only preferred, not
+// chosen first whatever it adds: a box landing slightly tilted on another (three corners
+// within the band, the fourth 1.3 mm above it, and a clipped point on an edge within it) was
+// held by three corners and the edge point, a triangle, and was spun by the landing (the
+// columns of the benchmark pile toppled: issue 23).
 void ReduceManifold(std::vector<ContactPoint>* pts) {
   std::vector<ContactPoint>& p = *pts;
   const size_t k = p.size();
@@ -1060,15 +1065,18 @@ void ReduceManifold(std::vector<ContactPoint>* pts) {
   }
   count = 1;
   const double band = p[chosen[0]].sep + kSupportBand;
-  auto fill = [&](const auto& pick) {
-    while (count < 4) {
-      const size_t next = NextManifoldPoint(p, chosen, count, pick);
-      if (next == k) break;
-      chosen[count++] = next;
-    }
-  };
-  fill([&](size_t i) { return p[i].sep <= band; });
-  fill([](size_t) { return true; });
+  auto in_band = [&](size_t i) { return p[i].sep <= band; };
+  auto any = [](size_t) { return true; };
+  while (count < 4) {
+    double gain_any = 0, gain_band = 0;
+    const size_t next = NextManifoldPoint(p, chosen, count, any, &gain_any);
+    if (next == k) break;
+    const size_t support = NextManifoldPoint(p, chosen, count, in_band, &gain_band);
+    // The support's point, unless a point outside it spans more than twice the distance or
+    // area (the gains are squared for the second and third point, linear for the fourth).
+    const double keep = count == 3 ? 0.5 : 0.25;
+    chosen[count++] = support != k && gain_band >= keep * gain_any ? support : next;
+  }
   ContactPoint out[4];
   for (int c = 0; c < count; ++c) out[c] = p[chosen[c]];
   p.assign(out, out + count);
