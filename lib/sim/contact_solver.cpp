@@ -21,7 +21,7 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
                             const std::vector<double>& friction,
                             const std::vector<double>& restitution,
                             const std::vector<ContactImpulse>& previous, double h,
-                            const std::vector<ContactSoftness>* softness) {
+                            const Vec3& up, const std::vector<ContactSoftness>* softness) {
   contacts_.clear();
   contacts_.reserve(contacts.size());
   const Softness rigid = ContactSpring(settings_.softness, h);
@@ -68,10 +68,20 @@ void ContactSolver::Prepare(const std::vector<Contact>& contacts,
     }
     contacts_.push_back(s);
   }
+  // The sweeps' order: highest contact point first, ties in the detection's order (stable).
+  heights_.resize(contacts_.size());
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    heights_[k] = {-up.dot(0.5 * (contacts[k].point_a + contacts[k].point_b)),
+                   static_cast<uint32_t>(k)};
+  }
+  std::sort(heights_.begin(), heights_.end());
+  order_.resize(heights_.size());
+  for (size_t k = 0; k < heights_.size(); ++k) order_[k] = heights_[k].second;
 }
 
 void ContactSolver::WarmStart(std::vector<SolverBody>* bodies) const {
-  for (const SolverContact& c : contacts_) {
+  for (const uint32_t k : order_) {
+    const SolverContact& c = contacts_[k];
     const Vec3 P = c.lambda_n * c.n + c.lambda_t1 * c.t1 + c.lambda_t2 * c.t2;
     if (P.squaredNorm() == 0) continue;
     ApplyImpulse((*bodies)[static_cast<size_t>(c.a)], c.ra, (*bodies)[static_cast<size_t>(c.b)],
@@ -103,7 +113,8 @@ void ContactSolver::FollowTurn(SolverContact& c, const SolverBody& A, const Solv
 }
 
 void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
-  for (SolverContact& c : contacts_) {
+  for (const uint32_t index : order_) {
+    SolverContact& c = contacts_[index];
     const Softness& soft = c.soft;
     SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
@@ -159,7 +170,8 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
 }
 
 void ContactSolver::Restitution(std::vector<SolverBody>* bodies) {
-  for (SolverContact& c : contacts_) {
+  for (const uint32_t k : order_) {
+    SolverContact& c = contacts_[k];
     // Once per impact: the contact's first pushing substep recorded its approach speed.
     if (c.restitution == 0 || c.approach_speed > -settings_.restitution_threshold ||
         c.max_lambda_n == 0) {

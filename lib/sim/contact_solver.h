@@ -9,7 +9,7 @@
 // substep, after the velocity kick:
 //   WarmStart    re-apply the accumulated impulses
 //   Solve        normal: a soft constraint that pushes out penetration (a spring of the
-//                contact's hertz and damping ratio, by default kContactHertz critically
+//                contact's hertz and damping ratio, by default 125 Hz with ratio 2,
 //                over-damped), never yielding past max_overlap, and lets speculative
 //                contacts close exactly their gap;
 //                friction: Coulomb, |lambda_t| <= mu lambda_n
@@ -19,6 +19,7 @@
 //                velocity the contact had then
 // At the end of the timestep, SaveImpulses keeps what warm-starts the next one.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "collision/collision.h"
@@ -32,8 +33,8 @@ namespace guidesim {
 // Rigid contacts all use ContactSolverSettings' values; a contact model of its own (the
 // implicit deformable bodies) gives each contact, or each patch, its own.
 struct ContactSoftness {
-  double hertz = 60;             // spring frequency, capped at a quarter of the substep rate (Hz)
-  double damping_ratio = 10;     // heavily over-damped: no bounce from the push-out
+  double hertz = 125;            // spring frequency, capped at a quarter of the substep rate (Hz)
+  double damping_ratio = 2;      // over-damped: no bounce from the push-out
   bool operator==(const ContactSoftness&) const = default;
 };
 
@@ -73,10 +74,16 @@ struct SolverContact {
 };
 
 struct ContactSolverSettings {
-  ContactSoftness softness;        // of every contact not given its own (60 Hz, ratio 10)
+  // The spring of every contact not given its own: 125 Hz, the quarter of the default
+  // substep rate, ratio 2 (ratio 10 left a pyramid's boxes jittering at 4 cm/s). A column of
+  // soft contacts is an elastic column under its own weight and buckles past a height growing
+  // as the cube root of the springs' stiffness (docs/physics.md, "Tall stacks"): at 60 Hz
+  // 0.4 m boxes stood up to about 7 m (a column of 20 toppled within 8 s), at 125 Hz up to
+  // about 11.6 m.
+  ContactSoftness softness;
   double max_push_speed = 3;       // fastest push-out of an overlap (unit: m/s)
   // Deepest overlap the push-out spring may yield to under load (unit: m). The spring sinks
-  // by a / (2 pi hertz)^2 under an acceleration a (0.07 mm per g at 60 Hz), so a body pressed
+  // by a / (2 pi hertz)^2 under an acceleration a (0.016 mm per g at 125 Hz), so a body pressed
   // hard enough (a guided one at a wall: a ~ 1.8 v / dt when stopped) would sink without
   // bound, and past the wall's middle the normal flips and it passes through (a ball guided
   // at 450 m/s sank 0.29 m). Under the spring, a rigid row keeps s + h vn >= -max_overlap:
@@ -95,9 +102,14 @@ class ContactSolver {
   // matching contacts of the previous timestep (`previous`: same pair, material points within
   // 2 cm) warm-start them. `softness`, when given, has one entry per contact: that contact's
   // spring; otherwise every contact has settings.softness.
+  // `up` (unit, or zero without gravity) orders the sweeps: contacts are solved from the
+  // highest to the lowest, so that within one sweep the weight and the impacts from above
+  // reach the supports, and a support's contact, solved after those it carries, has the last
+  // word (a column's floor contact is solved last). Ties, and every contact when `up` is zero,
+  // keep the order of `contacts`.
   void Prepare(const std::vector<Contact>& contacts, const std::vector<SolverBody>& bodies,
                const std::vector<double>& friction, const std::vector<double>& restitution,
-               const std::vector<ContactImpulse>& previous, double h,
+               const std::vector<ContactImpulse>& previous, double h, const Vec3& up,
                const std::vector<ContactSoftness>* softness = nullptr);
 
   void WarmStart(std::vector<SolverBody>* bodies) const;
@@ -116,6 +128,8 @@ class ContactSolver {
 
   ContactSolverSettings settings_;
   std::vector<SolverContact> contacts_;  // this timestep's (scratch: rebuilt by Prepare)
+  std::vector<uint32_t> order_;          // the sweeps' order of contacts_ (highest first)
+  std::vector<std::pair<double, uint32_t>> heights_;  // scratch of Prepare
 };
 
 }  // namespace guidesim

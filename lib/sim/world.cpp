@@ -527,8 +527,10 @@ void World::DetectContacts() {
     for (const Contact& c : contacts_) softness_.push_back(softness_fn_(c));
     softness = &softness_;
   }
+  const double g = compiled_.model.gravity.norm();
+  const Vec3 up = g > 0 ? Vec3(-compiled_.model.gravity / g) : Vec3::Zero();
   solver_.Prepare(contacts_, solver_bodies_, compiled_.friction, compiled_.restitution,
-                  state_.contact_impulses, h_, softness);
+                  state_.contact_impulses, h_, up, softness);
 }
 
 // Bodies whose spawn_time has come appear, at the first substep boundary at or after it,
