@@ -21,3 +21,4 @@ guidesim_test(sim_rotation_sync_test SOURCES rotation_sync_test.cpp LIBS guidesi
 guidesim_test(sim_sync_group_test SOURCES sync_group_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_script_test SOURCES script_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_limits_test SOURCES limits_test.cpp LIBS guidesim_sim)
+guidesim_test(sim_stack_test SOURCES stack_test.cpp LIBS guidesim_sim)
