@@ -2,7 +2,9 @@
 # The contacts benchmark "pile" (issue: contacts). For each N, generates the scene with
 # scripts/make-pile.py, times `guidesim simulate --stats` (no CSV), then reruns with the CSV
 # to measure the end state: the lowest box bottom (penetration into the floor) and how many
-# boxes ended more than 5 cm from their starting column (x, z).
+# boxes ended more than 5 cm from their starting column (x, z); then, by
+# scripts/stack-metrics.py, the fastest box at 2 s, the largest tilt and the lowest corner
+# over the whole run (issue 23: <= 0.25 m/s, <= 10 deg, above -2 mm at N = 2000 and 4000).
 #   scripts/bench-pile.sh [N ...]      default: 100 500 1000 2000
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +13,8 @@ cmake --build "$BUILD_DIR" --target guidesim >/dev/null
 BIN="$BUILD_DIR/app/guidesim"
 SIZES=("$@")
 [ ${#SIZES[@]} -gt 0 ] || SIZES=(100 500 1000 2000)
-printf "%6s %14s %14s %12s %10s\n" N ms_per_substep lowest_bottom_m off_column contacts_max
+printf "%6s %14s %14s %12s %10s %10s %10s %12s\n" N ms_per_substep lowest_bottom_m off_column \
+  contacts_max speed_2s tilt_deg lowest_ever_m
 for n in "${SIZES[@]}"; do
   scene=$(python3 scripts/make-pile.py "$n")
   stats=$("$BIN" simulate "$scene" --stats | tail -n 1)
@@ -48,5 +51,10 @@ off = sum(1 for b, r in last.items()
 print("%.4f %d" % (lowest, off))
 PY
 )
-  printf "%6d %14.4f %14s %12s %10s\n" "$n" "$(awk -v m="$ms_step" 'BEGIN{print m/10}')" "$lowest" "$off" "$contacts"
+  m=$(python3 scripts/stack-metrics.py "$csv" 0.5 --at 2)
+  speed=$(sed -E 's/.*speed_at=([0-9.]+).*/\1/' <<<"$m")
+  tilt=$(sed -E 's/.*max_tilt_deg=([0-9.]+).*/\1/' <<<"$m")
+  ever=$(sed -E 's/.*lowest_m=(-?[0-9.]+).*/\1/' <<<"$m")
+  printf "%6d %14.4f %14s %12s %10s %10s %10s %12s\n" "$n" "$(awk -v m="$ms_step" 'BEGIN{print m/10}')" \
+    "$lowest" "$off" "$contacts" "$speed" "$tilt" "$ever"
 done
