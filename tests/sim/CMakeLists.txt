@@ -25,3 +25,4 @@ guidesim_test(sim_energy_audit_test SOURCES energy_audit_test.cpp LIBS guidesim_
 guidesim_test(sim_contact_report_test SOURCES contact_report_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_support_test SOURCES support_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_rotation_keys_test SOURCES rotation_keys_test.cpp LIBS guidesim_sim guidesim_scene)
+guidesim_test(sim_stack_test SOURCES stack_test.cpp LIBS guidesim_sim)
