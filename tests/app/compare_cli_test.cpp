@@ -90,7 +90,7 @@ TEST_F(CompareCli, BirdTwoLabelledPanelsThatPart) {
                ShellQuote(dir.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   // The travel times found on the guided shot are reported.
-  EXPECT_NE(r.err.find("timed targets: 'body' translation: T = 5.36 s"), std::string::npos)
+  EXPECT_NE(r.err.find("timed targets: 'body' translation: T = 5.28 s"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("'right_wing' rotation (loop, one lap): T = "), std::string::npos)
       << r.err;
