@@ -26,3 +26,16 @@ guidesim_test(sim_contact_report_test SOURCES contact_report_test.cpp LIBS guide
 guidesim_test(sim_support_test SOURCES support_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_rotation_keys_test SOURCES rotation_keys_test.cpp LIBS guidesim_sim guidesim_scene)
 guidesim_test(sim_stack_test SOURCES stack_test.cpp LIBS guidesim_sim)
+
+# The physics fuzzer (tests/sim/physics_fuzz.cpp): random valid scenes held to the physics'
+# invariants, after the kept failing cases of tests/sim/physics_fuzz_cases. In CI a fixed
+# budget of 100 scenes (seeds 1 to 100: the same scenes on every machine, about 20 s in Release);
+# to explore further, run build/tests/sim/physics_fuzz --seconds 600 --seed N. It prints how
+# many scenes ran; a failing scene is saved in the build folder's physics_fuzz_failures/ (keep
+# it in physics_fuzz_cases/ once fixed; tests/sim/physics_fuzz_open/ holds those not fixed yet).
+add_executable(physics_fuzz physics_fuzz.cpp)
+target_link_libraries(physics_fuzz PRIVATE guidesim_sim guidesim_scene guidesim_warnings)
+target_compile_definitions(physics_fuzz PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME physics_fuzz COMMAND physics_fuzz --count 100 --seed 1
+  --failures ${PROJECT_BINARY_DIR}/physics_fuzz_failures)
+set_tests_properties(physics_fuzz PROPERTIES LABELS physics_fuzz TIMEOUT 600)
