@@ -302,10 +302,14 @@ TEST_F(Security, TheEventsCsvIsWrittenWholeOrNotAtAll) {
 TEST_F(Security, UnprivilegedRunIsRefusedTheSame) {
   if (::geteuid() != 0) GTEST_SKIP() << "run as root to switch to an unprivileged user";
   if (std::system("command -v setpriv >/dev/null 2>&1") != 0) GTEST_SKIP() << "no setpriv";
+  const std::string as_nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  // The build folder may sit where nobody cannot reach it (a clone under a private folder).
+  if (std::system((as_nobody + kBinary + " --version >/dev/null 2>&1").c_str()) != 0) {
+    GTEST_SKIP() << "the unprivileged user cannot run " << kBinary;
+  }
   fs::permissions(scene_, fs::perms::all);
   fs::permissions(victim_, fs::perms::all);
   fs::create_symlink(victim_, dir_ / "link.csv");
-  const std::string as_nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
   const std::string cmd = as_nobody + kBinary + " simulate " + ShellQuote(scene_.string()) +
                           " -q --csv " + ShellQuote((dir_ / "link.csv").string()) +
                           " 2>/dev/null";
