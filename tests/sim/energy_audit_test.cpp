@@ -74,7 +74,8 @@ struct Audit {
 // contact could dissipate at most, E_before less the lowest the ball can reach (its core on
 // the plane, at rest), so that the bound is relative to what is at stake.
 Audit AuditDrop(const Case& c, double duration) {
-  World w(DropScene(c, duration));
+  const Model model = DropScene(c, duration);  // the World keeps a reference to its Model
+  World w(model);
   Audit a;
   const int steps = static_cast<int>(std::lround(duration / w.model().timestep));
   const double g = -w.model().gravity.y();
