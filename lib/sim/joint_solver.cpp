@@ -89,10 +89,11 @@ bool SwingOf(const J& j, const SolverBody& A, const SolverBody& B, double* angle
 
 // A unilateral angular constraint C >= 0 with dC/dt = u . (w_b - w_a), impulse lambda >= 0
 // (+lambda u on the child): speculative while C > 0, soft when violated and use_bias.
-void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
-                     bool use_bias, const Softness& soft, double* lambda) {
-  const double k = u.dot((InvInertia(A) + InvInertia(B)) * u);
-  if (k <= 0) return;
+// The impulse a unilateral row of effective mass 1/k adds this sweep, with its accumulated
+// lambda kept >= 0: speculative (bias C/h) while C > 0, soft (bias_rate C) when violated and
+// use_bias. Updates *lambda; returns the impulse to apply.
+double UnilateralStep(double cdot, double C, double k, double h, bool use_bias,
+                      const Softness& soft, double* lambda) {
   double bias = 0, mass_scale = 1, impulse_scale = 0;
   if (C > 0) {
     bias = C / h;
@@ -101,11 +102,18 @@ void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, doub
     mass_scale = soft.mass_scale;
     impulse_scale = soft.impulse_scale;
   }
-  const double cdot = u.dot(B.w - A.w);
   const double d = -mass_scale * (cdot + bias) / k - impulse_scale * *lambda;
   const double next = std::max(*lambda + d, 0.0);
   const double applied = next - *lambda;
   *lambda = next;
+  return applied;
+}
+
+void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
+                     bool use_bias, const Softness& soft, double* lambda) {
+  const double k = u.dot((InvInertia(A) + InvInertia(B)) * u);
+  if (k <= 0) return;
+  const double applied = UnilateralStep(u.dot(B.w - A.w), C, k, h, use_bias, soft, lambda);
   if (applied != 0) ApplyAngularImpulse(A, B, applied * u);
 }
 
@@ -163,19 +171,7 @@ void SolveCone(const J& j, SolverBody& A, SolverBody& B, const Vec3& u, double C
                bool use_bias, const Softness& soft, double* lambda) {
   ConeRow row;
   if (!MakeConeRow(j, A, B, u, &row)) return;
-  double bias = 0, mass_scale = 1, impulse_scale = 0;
-  if (C > 0) {
-    bias = C / h;
-  } else if (use_bias) {
-    bias = soft.bias_rate * C;
-    mass_scale = soft.mass_scale;
-    impulse_scale = soft.impulse_scale;
-  }
-  const double cdot = u.dot(B.w - A.w);
-  const double d = -mass_scale * (cdot + bias) / row.k - impulse_scale * *lambda;
-  const double next = std::max(*lambda + d, 0.0);
-  const double applied = next - *lambda;
-  *lambda = next;
+  const double applied = UnilateralStep(u.dot(B.w - A.w), C, row.k, h, use_bias, soft, lambda);
   if (applied != 0) ApplyConeImpulse(A, B, u, row, applied);
 }
 

@@ -804,6 +804,26 @@ void World::IntegrateAngular(size_t i, SolverBody& b) const {
 }  // namespace guidesim
 
 namespace guidesim {
+namespace {
+
+// A flesh pair's patch as the report of body_a = a: its force and torque (the elastic part
+// alone with `elastic`: World::Step's shift impulses), depths, area, centre of pressure and
+// normal, turned to body_a when the quadrature's body is the other one.
+void FillFleshReport(const FleshPair& p, int a, bool elastic, World::ContactReport* rep) {
+  const deform::Patch& s = p.patch;
+  const bool same = p.a == a;  // the quadrature's body is body_a
+  const Vec3& force = elastic ? s.elastic_force : s.force;
+  rep->force = same ? force : Vec3(-force);
+  rep->torque = elastic ? (same ? s.elastic_torque_a : s.elastic_torque_b)
+                        : (same ? s.torque_a : s.torque_b);
+  rep->depth_a = same ? s.depth_a : s.depth_b;
+  rep->depth_b = same ? s.depth_b : s.depth_a;
+  rep->area = s.area;
+  rep->centre_of_pressure = s.centre_of_pressure;
+  rep->normal = same ? s.normal : Vec3(-s.normal);
+}
+
+}  // namespace
 
 void World::ContactReports(std::vector<ContactReport>* out) const {
   *out = step_reports_;
@@ -829,18 +849,10 @@ void World::AccumulateShiftImpulses(double dh) {
     if (!p.patch.touching) continue;
     ContactReport& rep = substep_reports_.emplace_back();
     const int a = std::min(p.a, p.b), b = std::max(p.a, p.b);
-    const bool same = p.a == a;
-    const deform::Patch& s = p.patch;
     rep.body_a = a;
     rep.body_b = b;
     rep.kind = ContactReport::Kind::kDeformable;
-    rep.force = same ? s.elastic_force : Vec3(-s.elastic_force);
-    rep.torque = same ? s.elastic_torque_a : s.elastic_torque_b;
-    rep.depth_a = same ? s.depth_a : s.depth_b;
-    rep.depth_b = same ? s.depth_b : s.depth_a;
-    rep.area = s.area;
-    rep.centre_of_pressure = s.centre_of_pressure;
-    rep.normal = same ? s.normal : Vec3(-s.normal);
+    FillFleshReport(p, a, /*elastic=*/true, &rep);
   }
   std::sort(substep_reports_.begin(), substep_reports_.end(),
             [](const ContactReport& x, const ContactReport& y) {
@@ -956,19 +968,11 @@ void World::SubstepContactReports(std::vector<ContactReport>* out) const {
     rep.body_a = a;
     rep.body_b = b;
     rep.kind = core ? ContactReport::Kind::kCore : ContactReport::Kind::kDeformable;
-    const deform::Patch& s = p.patch;
-    const bool same = p.a == a;  // the quadrature's body is body_a
-    rep.force = same ? s.force : Vec3(-s.force);
-    rep.torque = same ? s.torque_a : s.torque_b;
-    rep.depth_a = same ? s.depth_a : s.depth_b;
-    rep.depth_b = same ? s.depth_b : s.depth_a;
-    rep.area = s.area;
-    rep.centre_of_pressure = s.centre_of_pressure;
-    rep.normal = same ? s.normal : Vec3(-s.normal);
+    FillFleshReport(p, a, /*elastic=*/false, &rep);
     if (core) {
       rep.force += core->force;
       rep.torque += core->torque;
-      if (!s.touching) {
+      if (!p.patch.touching) {
         rep.centre_of_pressure = core->weighted / core->pushed;
         rep.normal = core->normal.normalized();
       }
