@@ -8,10 +8,14 @@ namespace {
 
 constexpr double kWarmStartMatch = 0.02;  // material points this close are the same (unit: m)
 
-// The soft step's coefficients of a contact's spring over a substep h. Box2D's rule: the
-// spring may not be faster than a quarter of the substep rate.
+// The fastest spring, as a share of the substep rate. Box2D's rule for its one sweep is a
+// quarter; three sweeps converge at 0.4 (the default 200 Hz at 500 substeps per second: a
+// pyramid of 20 rows stays at rest; at 0.5 it jitters at 0.06 m/s).
+constexpr double kMaxHertzRate = 0.4;
+
+// The soft step's coefficients of a contact's spring over a substep h.
 Softness ContactSpring(const ContactSoftness& s, double h) {
-  return MakeSoft(std::min(s.hertz, 0.25 / h), s.damping_ratio, h);
+  return MakeSoft(std::min(s.hertz, kMaxHertzRate / h), s.damping_ratio, h);
 }
 
 }  // namespace
@@ -98,9 +102,10 @@ void ContactSolver::WarmStart(std::vector<SolverBody>* bodies) const {
 // (|r - r0|^2 > r0^2 / 2) from where it was, the contact's arms and effective masses move to
 // the material points' current places. Bodies that turn less in a timestep (under about
 // 36 rad/s at dt = 0.02 s) keep the fixed arms.
-void ContactSolver::FollowTurn(SolverContact& c, const SolverBody& A, const SolverBody& B) const {
-  const Vec3 ra = A.q * c.ca_local + c.round_a * c.n;
-  const Vec3 rb = B.q * c.cb_local - (c.round - c.round_a) * c.n;
+void ContactSolver::FollowTurn(SolverContact& c, const SolverBody& A, const Vec3& pa,
+                               const SolverBody& B, const Vec3& pb) const {
+  const Vec3 ra = pa + c.round_a * c.n;
+  const Vec3 rb = pb - (c.round - c.round_a) * c.n;
   if ((ra - c.ra).squaredNorm() <= 0.5 * c.ra.squaredNorm() &&
       (rb - c.rb).squaredNorm() <= 0.5 * c.rb.squaredNorm()) {
     return;
@@ -112,15 +117,31 @@ void ContactSolver::FollowTurn(SolverContact& c, const SolverBody& A, const Solv
   c.tangent_mass2 = EffectiveMass(A, c.ra, B, c.rb, c.t2);
 }
 
-void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias) {
+void ContactSolver::Separations(const std::vector<SolverBody>& bodies) {
+  // Each body's rotation once (a matrix turns a vector in half a quaternion's work).
+  rotations_.resize(bodies.size());
+  for (size_t i = 0; i < bodies.size(); ++i) rotations_[i] = bodies[i].q.toRotationMatrix();
+  for (SolverContact& c : contacts_) {
+    const size_t ia = static_cast<size_t>(c.a), ib = static_cast<size_t>(c.b);
+    const Vec3 pa = rotations_[ia] * c.ca_local, pb = rotations_[ib] * c.cb_local;
+    FollowTurn(c, bodies[ia], pa, bodies[ib], pb);
+    // The separation of the two material points along the normal.
+    c.separation = c.n.dot((bodies[ib].x + pb) - (bodies[ia].x + pa)) - c.round;
+    c.arm_a = c.ra.cross(c.n);
+    c.arm_b = c.rb.cross(c.n);
+    c.spin_a = bodies[ia].inv_mass > 0 ? Vec3(bodies[ia].inv_inertia * c.arm_a) : Vec3::Zero();
+    c.spin_b = bodies[ib].inv_mass > 0 ? Vec3(bodies[ib].inv_inertia * c.arm_b) : Vec3::Zero();
+  }
+}
+
+void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias,
+                          bool friction) {
   for (const uint32_t index : order_) {
     SolverContact& c = contacts_[index];
     const Softness& soft = c.soft;
     SolverBody& A = (*bodies)[static_cast<size_t>(c.a)];
     SolverBody& B = (*bodies)[static_cast<size_t>(c.b)];
-    FollowTurn(c, A, B);
-    // Current separation of the two material points along the normal.
-    const double s = c.n.dot((B.x + B.q * c.cb_local) - (A.x + A.q * c.ca_local)) - c.round;
+    const double s = c.separation;
     double bias = 0, mass_scale = 1, impulse_scale = 0;
     const bool soft_row = s <= 0 && use_bias;
     if (s > 0) {
@@ -131,7 +152,7 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
       impulse_scale = soft.impulse_scale;
     }
     // Non-penetration: the normal impulse stays >= 0 (it pushes, never pulls).
-    const double vn = c.n.dot(RelativeVelocity(A, c.ra, B, c.rb));
+    const double vn = c.n.dot(B.v - A.v) + B.w.dot(c.arm_b) - A.w.dot(c.arm_a);
     const double dn = -c.normal_mass * mass_scale * (vn + bias) - impulse_scale * c.lambda_n;
     double new_n = std::max(c.lambda_n + dn, 0.0);
     if (soft_row) {
@@ -148,10 +169,20 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
     }
     c.lambda_n = new_n;
     c.max_lambda_n = std::max(c.max_lambda_n, new_n);
-    if (applied_n != 0) ApplyImpulse(A, c.ra, B, c.rb, applied_n * c.n);
+    if (applied_n != 0) {
+      if (A.inv_mass > 0) {
+        A.v -= (A.inv_mass * applied_n) * c.n;
+        A.w -= applied_n * c.spin_a;
+      }
+      if (B.inv_mass > 0) {
+        B.v += (B.inv_mass * applied_n) * c.n;
+        B.w += applied_n * c.spin_b;
+      }
+    }
 
     // Coulomb friction, static and dynamic with one coefficient: the tangential impulse
     // removes the sliding velocity while it stays inside the cone |lambda_t| <= mu lambda_n.
+    if (!friction) continue;
     const Vec3 dv = RelativeVelocity(A, c.ra, B, c.rb);
     double t1 = c.lambda_t1 - c.tangent_mass1 * c.t1.dot(dv);
     double t2 = c.lambda_t2 - c.tangent_mass2 * c.t2.dot(dv);

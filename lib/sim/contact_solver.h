@@ -8,13 +8,16 @@
 // warm-start impulses matched from the previous timestep's, State::contact_impulses). Per
 // substep, after the velocity kick:
 //   WarmStart    re-apply the accumulated impulses
-//   Solve        normal: a soft constraint that pushes out penetration (a spring of the
-//                contact's hertz and damping ratio, by default 125 Hz with ratio 2,
-//                over-damped), never yielding past max_overlap, and lets speculative
-//                contacts close exactly their gap;
+//   Separations  each contact's separation at the substep's positions (and the lever arms of
+//                a body that turned far, FollowTurn): the positions do not move while the
+//                velocities are solved, so every sweep of the substep reads these
+//   Solve        `iterations` sweeps (3), the last with friction: normal: a soft constraint that pushes out
+//                penetration (a spring of the contact's hertz and damping ratio, by default
+//                200 Hz, critically damped), never yielding past max_overlap, and lets
+//                speculative contacts close exactly their gap;
 //                friction: Coulomb, |lambda_t| <= mu lambda_n
-//   (positions are integrated by the world)
-//   Solve again  without the push-out bias (the relax sweep), so it adds no energy
+//   (positions are integrated by the world; Separations again)
+//   Solve again  one sweep without the push-out bias (the relax sweep), so it adds no energy
 //   Restitution  once per impact, in the substep of its first push: -e times the approach
 //                velocity the contact had then
 // At the end of the timestep, SaveImpulses keeps what warm-starts the next one.
@@ -33,8 +36,8 @@ namespace guidesim {
 // Rigid contacts all use ContactSolverSettings' values; a contact model of its own (the
 // implicit deformable bodies) gives each contact, or each patch, its own.
 struct ContactSoftness {
-  double hertz = 125;            // spring frequency, capped at a quarter of the substep rate (Hz)
-  double damping_ratio = 2;      // over-damped: no bounce from the push-out
+  double hertz = 200;            // spring frequency, capped at kMaxHertzRate of the substep rate (Hz)
+  double damping_ratio = 1;      // critically damped: no bounce from the push-out
   bool operator==(const ContactSoftness&) const = default;
 };
 
@@ -67,6 +70,12 @@ struct SolverContact {
   double friction = 0.5;           // the pair's combined coefficient (geometric mean)
   double restitution = 0;          // the pair's combined coefficient (the larger)
   double approach_speed = 0;       // relative normal velocity at its first push (m/s)
+  double separation = 0;           // at the current substep's positions (Separations) (m)
+  // The normal row in the form the sweeps use (Separations): the velocity along n reads
+  // n . (v_b - v_a) + w_b . arm_b - w_a . arm_a, and a normal impulse L turns a by -spin_a L
+  // and b by +spin_b L.
+  Vec3 arm_a{0, 0, 0}, arm_b{0, 0, 0};    // ra x n, rb x n (m)
+  Vec3 spin_a{0, 0, 0}, spin_b{0, 0, 0};  // I_a^-1 (ra x n), I_b^-1 (rb x n), substep's inertia
   Softness soft{};                 // the push-out spring's coefficients for the substep
   // Accumulated impulses of the current substep (unit: N s), kept across substeps.
   double lambda_n = 0, lambda_t1 = 0, lambda_t2 = 0;
@@ -74,16 +83,21 @@ struct SolverContact {
 };
 
 struct ContactSolverSettings {
-  // The spring of every contact not given its own: 125 Hz, the quarter of the default
-  // substep rate, ratio 2 (ratio 10 left a pyramid's boxes jittering at 4 cm/s). A column of
-  // soft contacts is an elastic column under its own weight and buckles past a height growing
-  // as the cube root of the springs' stiffness (docs/physics.md, "Tall stacks"): at 60 Hz
-  // 0.4 m boxes stood up to about 7 m (a column of 20 toppled within 8 s), at 125 Hz up to
-  // about 11.6 m.
+  // The spring of every contact not given its own, and the biased sweeps per substep. A column
+  // of soft contacts is an elastic column under its own weight and buckles past a height
+  // growing as the cube root of the springs' stiffness (docs/physics.md, "Tall stacks"). The
+  // spring may be stiff only as far as the sweeps converge: with one sweep it went unstable
+  // past 125 Hz (a quarter of the default substep rate) and 0.4 m boxes stood up to about
+  // 11.6 m (a column of 30 drifted 13.7 cm in 8 s; in the pile of 4000, 20 m columns of 0.5 m
+  // boxes toppled). Three sweeps hold 200 Hz (pyramid of 20 rows at rest within 2 mm/s), which
+  // stands about 2^(2/3) = 1.6 times taller: the column of 30 drifts 1.2 mm, the pile of 4000
+  // stands. Critical damping: ratio 2 jittered there (and ratio 10 left a pyramid's boxes
+  // jittering at 4 cm/s at one sweep).
   ContactSoftness softness;
+  int iterations = 3;              // biased sweeps per substep (World::Substep)
   double max_push_speed = 3;       // fastest push-out of an overlap (unit: m/s)
   // Deepest overlap the push-out spring may yield to under load (unit: m). The spring sinks
-  // by a / (2 pi hertz)^2 under an acceleration a (0.016 mm per g at 125 Hz), so a body pressed
+  // by a / (2 pi hertz)^2 under an acceleration a (0.0062 mm per g at 200 Hz), so a body pressed
   // hard enough (a guided one at a wall: a ~ 1.8 v / dt when stopped) would sink without
   // bound, and past the wall's middle the normal flips and it passes through (a ball guided
   // at 450 m/s sank 0.29 m). Under the spring, a rigid row keeps s + h vn >= -max_overlap:
@@ -113,8 +127,12 @@ class ContactSolver {
                const std::vector<ContactSoftness>* softness = nullptr);
 
   void WarmStart(std::vector<SolverBody>* bodies) const;
-  // One sweep over all contacts; `use_bias` pushes out overlaps (Solve), else not (Relax).
-  void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias);
+  // Every contact's separation at the bodies' current positions, for the sweeps that follow
+  // until the positions move again (and FollowTurn's arms).
+  void Separations(const std::vector<SolverBody>& bodies);
+  // One sweep over all contacts; `use_bias` pushes out overlaps (Solve), else not (Relax);
+  // `friction`: the friction rows too, else the normal rows only.
+  void Solve(std::vector<SolverBody>* bodies, double h, bool use_bias, bool friction = true);
   void Restitution(std::vector<SolverBody>* bodies);
   // The impulses the next timestep warm-starts from (replaces *out).
   void SaveImpulses(std::vector<ContactImpulse>* out) const;
@@ -122,14 +140,18 @@ class ContactSolver {
   // Contact points that carried a normal impulse during the timestep.
   int ActiveCount() const;
   const std::vector<SolverContact>& contacts() const { return contacts_; }
+  const ContactSolverSettings& settings() const { return settings_; }
 
  private:
-  void FollowTurn(SolverContact& c, const SolverBody& A, const SolverBody& B) const;
+  // pa, pb: the material points' offsets at the bodies' current orientations.
+  void FollowTurn(SolverContact& c, const SolverBody& A, const Vec3& pa, const SolverBody& B,
+                  const Vec3& pb) const;
 
   ContactSolverSettings settings_;
   std::vector<SolverContact> contacts_;  // this timestep's (scratch: rebuilt by Prepare)
   std::vector<uint32_t> order_;          // the sweeps' order of contacts_ (highest first)
   std::vector<std::pair<double, uint32_t>> heights_;  // scratch of Prepare
+  std::vector<Mat3> rotations_;          // scratch of Separations: each body's orientation
 };
 
 }  // namespace guidesim

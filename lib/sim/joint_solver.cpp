@@ -18,7 +18,7 @@
 //              block, so a joint under a lever-arm load yields with its true effective mass.
 // Position errors are corrected by a soft constraint (Box2D's b2MakeSoft) of kJointHertz,
 // at most a quarter of the substep rate, damping ratio kJointDampingRatio, in the biased
-// sweep; the relax sweep solves the velocities rigidly with no bias. Accumulated impulses
+// sweeps (three per substep, with the contacts'); the relax sweep solves the velocities rigidly with no bias. Accumulated impulses
 // are kept in world axes and warm-start the next substep.
 //
 // Momentum: every impulse is applied equal and opposite. The point impulse acts on both

@@ -648,8 +648,8 @@ void World::StoreSolverBodies() {
 
 // One physics substep (the soft step, see contact_solver.h):
 //   forces:    v += h (g + F/m), w += h J^-1 M for every dynamic body (ApplyForces);
-//   solve:     warm start, then one sweep of the joints and the contacts with the bias that
-//              corrects their position errors (the "displacement constraints");
+//   solve:     warm start, then three sweeps of the joints and the contacts with the bias
+//              that corrects their position errors (the "displacement constraints");
 //   integrate: the positions and orientations with the solved velocities (exact free
 //              rotation, gyroscopic term included);
 //   relax:     one sweep of joints and contacts without the bias, then restitution for the
@@ -673,7 +673,12 @@ void World::Substep(int k) {
       compiled_.joints.WarmStart(&solver_bodies_, state_.joint_impulses, state_.joints_broken);
     }
     solver_.WarmStart(&solver_bodies_);
-    SolveConstraints(/*use_bias=*/true);
+    solver_.Separations(solver_bodies_);
+    // The normal rows converge first; friction, bounded by them, in the last sweep.
+    const int sweeps = solver_.settings().iterations;
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      SolveConstraints(/*use_bias=*/true, /*friction=*/sweep + 1 == sweeps);
+    }
   }
   {
     PhaseTimer timer(profile_, Phase::kIntegrate);
@@ -681,7 +686,8 @@ void World::Substep(int k) {
   }
   if (constrained) {
     PhaseTimer timer(profile_, Phase::kSolve);
-    SolveConstraints(/*use_bias=*/false);
+    solver_.Separations(solver_bodies_);
+    SolveConstraints(/*use_bias=*/false, /*friction=*/true);
     solver_.Restitution(&solver_bodies_);
     state_.contacts_max = std::max(state_.contacts_max, solver_.ActiveCount());
     for (const SolverContact& c : solver_.contacts()) {
@@ -732,14 +738,15 @@ void World::ClampSpin(SolverBody& b) const {
 }
 
 // One sweep of the joints, then the contacts: with the bias that corrects position errors
-// (the paper's displacement constraints), or without it (the relax sweep).
-void World::SolveConstraints(bool use_bias) {
+// (the paper's displacement constraints), or without it (the relax sweep); the friction rows
+// (the contacts' and the flesh's) only when `friction`.
+void World::SolveConstraints(bool use_bias, bool friction) {
   if (!compiled_.joints.empty()) {
     compiled_.joints.Solve(&solver_bodies_, h_, use_bias, &state_.joint_impulses,
                            state_.joints_broken);
   }
-  solver_.Solve(&solver_bodies_, h_, use_bias);
-  if (!flesh_.empty()) flesh_.SolveFriction(&solver_bodies_);
+  solver_.Solve(&solver_bodies_, h_, use_bias, friction);
+  if (friction && !flesh_.empty()) flesh_.SolveFriction(&solver_bodies_);
 }
 
 // Positions and orientations from the solved velocities over h (and, when constraints are

@@ -239,7 +239,7 @@ class World {
   void DetectContacts();
   void Substep(int k);
   void ApplyForces();
-  void SolveConstraints(bool use_bias);
+  void SolveConstraints(bool use_bias, bool friction);
   void Integrate(bool constrained);
   void SpawnBodies();
   bool CheckHealth();

@@ -51,7 +51,7 @@ TEST(ContactSoftness, RigidContactsKeepTheDefaultSpring) {
   const Model m = TwoBallsAtRest();
   World w(m);
   Advance(w, 2.5);
-  const double expect = 9.81 / std::pow(2 * kPi * ContactSoftness{}.hertz, 2);  // 0.016 mm
+  const double expect = 9.81 / std::pow(2 * kPi * ContactSoftness{}.hertz, 2);  // 0.0062 mm
   EXPECT_NEAR(Depth(w, 1), expect, 0.02 * expect);
   EXPECT_NEAR(Depth(w, 2), expect, 0.02 * expect);
 }

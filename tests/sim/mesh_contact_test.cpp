@@ -18,12 +18,11 @@ using test::Advance;
 // A box dropped on the bumpy triangle-mesh floor (bumps of a few cm) comes to rest on it:
 // it sinks less than 1 mm below the surface and settles under 1 cm/s. The floor's height
 // under the box is read from the mesh itself.
-// Settled after 5 s: with the contact spring of issue 23 (125 Hz, damping ratio 2, less
-// over-damped than 60 Hz at ratio 10) the box rocks on the bumps until about 4 s (0.066 rad/s
-// at 3 s); the bounds are those it met at 3 s before.
+// Settled after 3 s (0.0015 m/s, 0.010 rad/s with three sweeps at 200 Hz; with one sweep at
+// 125 Hz, ratio 2, it rocked on the bumps until about 4 s, so it was judged at 5 s).
 TEST(mesh_contacts, BoxSettlesOnATriangleMeshFloor) {
   const Model m = Load(R"(guidesim: 1
-duration: 5
+duration: 3
 bodies:
   - name: floor
     type: static
@@ -34,7 +33,7 @@ bodies:
 )");
   ASSERT_EQ(m.bodies.size(), 2u);
   World w(m);
-  Advance(w, 5.0);
+  Advance(w, 3.0);
   const BodyState& b = w.state().bodies[1];
   EXPECT_LT(b.v.norm(), 0.01);
   EXPECT_LT(b.w.norm(), 0.05);

@@ -100,13 +100,11 @@ void CheckColumn(int n, double bound) {
 // 20 boxes: 8 m tall (on main it toppled within 8 s; 15 sank 15 mm).
 TEST(Stacks, ColumnOfTwentyStands) { CheckColumn(20, 0.01); }
 
-// Issue 23 asks for 30 boxes within 2 cm; not met yet, so disabled (run it with
-// --gtest_also_run_disabled_tests): it drifts 5-14 cm in 8 s (sinks 1.5 cm). A column of soft
-// contacts is an elastic column under its own weight, and buckles past Greenhill's height
-// (q L^3 = 7.84 EI): with each contact point a spring of m_eff (2 pi f)^2, at 125 Hz (the
-// quarter of the substep rate, past which the soft step itself goes unstable) 0.4 m boxes
-// stand up to about 11.6 m, 29 boxes (docs/physics.md, "Tall stacks").
-TEST(Stacks, DISABLED_ColumnOfThirtyStands) { CheckColumn(30, 0.02); }
+// 30 boxes, 12 m, within 2 cm (Bullet 3.24: 17 cm of drift). A column of soft contacts is an
+// elastic column under its own weight, and buckles past Greenhill's height (q L^3 = 7.84 EI);
+// with one sweep at 125 Hz (0.4 m boxes stood up to about 11.6 m) it drifted 13.7 cm. Three
+// sweeps at 200 Hz stand about 1.6 times taller (docs/physics.md, "Tall stacks").
+TEST(Stacks, ColumnOfThirtyStands) { CheckColumn(30, 0.02); }
 
 // A 2D pyramid of 20 rows (210 cubes of 0.5 m, 1 cm apart in a row), resting, 5 s.
 TEST(Stacks, PyramidOfTwentyRowsStands) {
