@@ -132,6 +132,7 @@ void FleshContacts::Find(const std::vector<Contact>& contacts,
     }
     const double ta = fa ? fa->flesh.thickness : 0, tb = fb ? fb->flesh.thickness : 0;
     p.gap = c.separation - (ta + tb);
+    p.point = 0.5 * (c.point_a + c.point_b);
     p.static_partner = model_.info[static_cast<size_t>(p.b)].is_static;
     p.friction = std::sqrt(model_.friction[static_cast<size_t>(ba)] *
                            model_.friction[static_cast<size_t>(bb)]);
@@ -197,14 +198,21 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
     if (!p.patch.touching) p.stiffness_scale = 1;
     const SolverBody& A = bodies[static_cast<size_t>(p.a)];
     const SolverBody& B = bodies[static_cast<size_t>(p.b)];
-    const double inv = A.inv_mass + B.inv_mass;
-    if (!(inv > 0)) continue;
-    const double mu = 1 / inv;
-    const double u = (B.v - A.v).dot(p.normal);  // closing speed (m/s)
+    if (!(A.inv_mass + B.inv_mass > 0)) continue;
+    // The pair as one spring along the normal at its centre of pressure: the mass the contact
+    // moves there (a hit off-centre turns the bodies, and is lighter: a box's corner on a
+    // cylinder's rim, judged with the bodies' reduced mass, was given too few substeps and
+    // left with 16% more energy) and the closing speed of the two points there.
+    const Vec3 cop = p.patch.touching ? p.patch.centre_of_pressure : p.point;
+    const Vec3 ra = cop - A.x, rb = cop - B.x;
+    const double mu = EffectiveMass(A, ra, B, rb, p.normal);
+    if (!(mu > 0)) continue;
+    const double u = RelativeVelocity(A, ra, B, rb).dot(p.normal);  // closing speed (m/s)
     const Vec3 aA = A.inv_mass > 0 ? accelerations[static_cast<size_t>(p.a)] : Vec3::Zero();
     const Vec3 aB = B.inv_mass > 0 ? accelerations[static_cast<size_t>(p.b)] : Vec3::Zero();
     const double a = (aB - aA).dot(p.normal);  // closing acceleration (m/s^2)
     double k_max = 0;
+    double law = 1;  // the power law's exponent m at the impact
     const deform::Patch& now = p.patch;
     const double d = now.depth_a + now.depth_b;
     // The power law is the elastic force's (the damping's part comes and goes with v_n).
@@ -212,6 +220,7 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
     if (f_el > 0 && now.stiffness > 0 && d > 0) {
       hold = std::max(hold, dt * std::sqrt(now.stiffness / mu) / kHoldOmegaH);
       const double m = std::clamp(now.stiffness * d / f_el, 1.0, 3.0);
+      law = m;
       const double c = f_el / std::pow(d, m);
       const double U = f_el * d / (m + 1);
       // From x = 0 with the energy the state has: U(d) + the kinetic part, less the push's
@@ -224,9 +233,21 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
       // symplectic Euler's n substeps give c = (n + 1) / 2n, so c = 1 bounds it for a
       // pressing a (a ball hopping 3.09 mm, predicted by a t^2 / 2 to close 3.087 mm, landed
       // in that timestep on 10 substeps and left at twice its speed) and 1/2 for a braking one.
-      const double t_top = a < 0 && u > 0 ? std::min(dt, -u / a) : dt;
-      const double closing = u * t_top + (a > 0 ? 1.0 : 0.5) * a * t_top * t_top;
-      const double u2 = u * u + 2 * a * std::max(p.gap, 0.0);  // the speed at the touch, squared
+      // A turning body closes the gap elsewhere too: another corner may come down while the
+      // detection's point goes up (a box rocking on the floor at 6.5 rad/s, its point there
+      // leaving at 0.23 m/s 1.2 mm above, hit the floor with a corner within the timestep on
+      // 10 substeps and left at 10 m/s). The closing speed is bounded by the points' speed
+      // plus how fast each body's turn moves its surface, |w| R.
+      auto turning = [&](const SolverBody& b, int i) {
+        const double w = b.w.norm();
+        return w > 0 ? w * model_.info[static_cast<size_t>(i)].bounding_radius : 0.0;
+      };
+      const double turn = turning(A, p.a) + turning(B, p.b);
+      const double u_close = std::max(u, (B.v - A.v).dot(p.normal) + turn);
+      const double t_top = a < 0 && u_close > 0 ? std::min(dt, -u_close / a) : dt;
+      const double closing = u_close * t_top + (a > 0 ? 1.0 : 0.5) * a * t_top * t_top;
+      // the speed at the touch, squared
+      const double u2 = u_close * u_close + 2 * a * std::max(p.gap, 0.0);
       if (closing > p.gap && u2 > 0) {
         const auto& fb = model_.flesh[static_cast<size_t>(p.b)];
         double t_min = model_.flesh[static_cast<size_t>(p.a)]->flesh.thickness;
@@ -238,6 +259,7 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
         const double fp = probe.elastic_force.norm();
         if (fp > 0 && probe.stiffness > 0 && dp > 0) {
           const double m = std::clamp(probe.stiffness * dp / fp, 1.0, 3.0);
+          law = m;
           const double c = fp / std::pow(dp, m);
           const double d_max = DeepestCompression(c, m, 0.5 * mu * u2, mu * a);
           k_max = m * c * std::pow(d_max, m - 1);
@@ -247,10 +269,14 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
     if (!(k_max > 0)) continue;
     const double need = std::ceil(dt * std::sqrt(k_max / mu) / kOmegaH);
     if (need > kMaxSubsteps) {
-      // omega scales with sqrt(k): the stiffness kMaxSubsteps substeps can integrate.
+      // The stiffness kMaxSubsteps substeps can integrate. A softer flesh is pressed deeper,
+      // where a power law F = s c d^m is stiffer: from U(d_max) = E, d_max grows as
+      // s^(-1/(m+1)), so K(d_max) = m s c d_max^(m-1) goes as s^(2/(m+1)) and omega as
+      // s^(1/(m+1)). Scaling by (n_max / need)^2, right for a flat face (m = 1), left a box's
+      // edge on a cylinder's rim (m near 3) at twice the omega h it was cut to.
       *capped = true;
       n = kMaxSubsteps;
-      const double s = std::pow(kMaxSubsteps / need, 2);
+      const double s = std::pow(kMaxSubsteps / need, law + 1);
       p.stiffness_scale *= s;  // the patch is already scaled by the held softening
       ScaleStiffness(&p.patch, s);
     } else {

@@ -32,6 +32,7 @@ struct FleshPair {
   int a = -1, b = -1;
   Vec3 normal{0, 1, 0};          // detection's normal, from b into a
   double gap = 0;                // the cores' separation at detection, less the flesh (m)
+  Vec3 point{0, 0, 0};           // the detection's deepest contact, world (midpoint of its two)
   bool static_partner = false;
   std::vector<SurfacePiece> pieces;  // a rigid partner's surface near a (world)
   deform::Patch patch;           // the last substep's
