@@ -39,10 +39,11 @@ if(GUIDESIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "GUIDESIM_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  # Every library the fuzz targets link is built instrumented for coverage in this folder;
-  # only the fuzz executables link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  # The fuzz targets are built in the sanitized folder, beside the tests (CI compiles lib/ once
+  # for both): the files that parse what they fuzz are instrumented for coverage
+  # (GUIDESIM_FUZZ_COVERAGE below), and only the fuzz executables link libFuzzer's main
+  # (tests/fuzz/CMakeLists.txt). The rest of lib/ runs under the sanitizers, not guided.
   set(GUIDESIM_SANITIZE ON)
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(GUIDESIM_SANITIZE)
   add_compile_options(${GUIDESIM_SANITIZER_FLAGS})
@@ -83,6 +84,20 @@ add_subdirectory(lib/gltf)
 add_subdirectory(lib/shot)
 add_subdirectory(lib/report)
 add_subdirectory(app)
+if(GUIDESIM_FUZZ)
+  # What the fuzz targets parse, instrumented for coverage: the scene reader, the mesh reader,
+  # the cache's reader and codec. Only these files: with whole libraries instrumented (lib/math
+  # and the PNG writer among them) the counters and comparison hooks slowed every sanitized
+  # test that simulates or draws.
+  set(GUIDESIM_FUZZ_COVERAGE)
+  foreach(f scene/loader.cpp scene/yaml_reader.cpp scene/model.cpp io/mesh.cpp
+      io/mesh_isolation.cpp cache/cache.cpp cache/snapshot_codec.cpp cache/bytes.cpp
+      core/diagnostics.cpp)
+    list(APPEND GUIDESIM_FUZZ_COVERAGE ${PROJECT_SOURCE_DIR}/lib/${f})
+  endforeach()
+  set_source_files_properties(${GUIDESIM_FUZZ_COVERAGE} DIRECTORY lib/scene lib/io lib/cache
+    lib/core PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 
 if(GUIDESIM_TESTS)
   enable_testing()

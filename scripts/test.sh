@@ -7,9 +7,12 @@
 #      which needs root);
 #   2. sanitized build (clang, ASan + UBSan, -DGUIDESIM_SANITIZE=ON) in $ASAN_BUILD_DIR
 #      (default build-asan), the whole suite again but the "client" tests (they check the files,
-#      which stage 1 did, and take minutes), the guidesim binary the tests run included;
+#      which stage 1 did, and take minutes), the guidesim binary the tests run included; the
+#      libFuzzer targets are built there too (-DGUIDESIM_FUZZ=ON: libFuzzer with ASan + UBSan,
+#      lib/ compiled once for both);
 #   3. each libFuzzer target for $FUZZ_SECONDS (default 60) from the seed corpus (scripts/fuzz.sh,
-#      build folder $FUZZ_BUILD_DIR, default build-fuzz).
+#      the targets of stage 2; with SANITIZE=0 it builds its own folder, build-fuzz).
+# Each stage prints its time when it ends, and the last line the time of every stage.
 #   scripts/test.sh            everything (CI: bash .ci/run)
 #   scripts/test.sh -R scene   only the tests matching a CTest regex, in stages 1 and 2 (extra
 #                              args go to ctest)
@@ -19,7 +22,6 @@
 # to run the sanitized suite by hand, export the same (see sanitizer_env below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh
 BUILD_DIR=${BUILD_DIR:-build}
 ASAN_BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
@@ -27,12 +29,27 @@ SANITIZE=${SANITIZE:-1}
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-stage() { echo "== test.sh: $* ($(date -u +%H:%M:%S))"; }
+# Stage times: "== test.sh: <stage> (clock)" when one starts; its time when it ends.
+T0=$(date +%s)
+T_STAGE=$T0
+CURRENT=""
+TIMES=()
+end_stage() {
+  [ -n "$CURRENT" ] || return 0
+  local now; now=$(date +%s)
+  echo "== test.sh: $CURRENT took $(( (now - T_STAGE) / 60 ))m$(( (now - T_STAGE) % 60 ))s"
+  TIMES+=("$CURRENT $(( (now - T_STAGE) / 60 ))m$(( (now - T_STAGE) % 60 ))s")
+  T_STAGE=$now
+}
+stage() { end_stage; CURRENT=${1%% *}; echo "== test.sh: $* ($(date -u +%H:%M:%S))"; }
 
-stage "1/3 Release build and suite ($BUILD_DIR)"
+stage "deps scripts/install-deps.sh"
+scripts/install-deps.sh
+stage "1/3-build Release build ($BUILD_DIR)"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGUIDESIM_WERROR=ON \
   -DGUIDESIM_BLENDER_FULL=ON "${launcher[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
+stage "1/3-suite Release suite"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" "$@"
 
 sanitizer_env() {
@@ -42,18 +59,26 @@ sanitizer_env() {
 }
 
 if [ "$SANITIZE" != 0 ]; then
-  stage "2/3 sanitized build and suite ($ASAN_BUILD_DIR: clang, ASan + UBSan)"
+  stage "2/3-build sanitized build ($ASAN_BUILD_DIR: clang, ASan + UBSan, the fuzz targets too)"
   # -O2 without asserts, like the Release build (so the same tests apply), and -g1 for stacks.
   # Benchmarks off: they measure speed, which a sanitized build does not tell.
   cmake -S . -B "$ASAN_BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DCMAKE_CXX_COMPILER=clang++ \
-    -DGUIDESIM_SANITIZE=ON -DGUIDESIM_BENCHMARKS=OFF -DGUIDESIM_WERROR=ON "${launcher[@]}" >/dev/null
+    -DGUIDESIM_SANITIZE=ON -DGUIDESIM_FUZZ=ON -DGUIDESIM_BENCHMARKS=OFF -DGUIDESIM_WERROR=ON \
+    "${launcher[@]}" >/dev/null
   cmake --build "$ASAN_BUILD_DIR" -j "$JOBS"
+  stage "2/3-suite sanitized suite"
   (sanitizer_env && ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure -j "$JOBS" -LE client "$@")
 fi
 
 if [ "$FUZZ_SECONDS" != 0 ]; then
-  stage "3/3 fuzzing, ${FUZZ_SECONDS} s per target"
-  FUZZ_JOBS=$JOBS JOBS_BUILD=$JOBS scripts/fuzz.sh "$FUZZ_SECONDS"
+  stage "3/3-fuzz fuzzing, ${FUZZ_SECONDS} s per target"
+  if [ "$SANITIZE" != 0 ]; then
+    # The targets stage 2 built, beside the sanitized tests.
+    FUZZ_BUILD_DIR=$ASAN_BUILD_DIR FUZZ_BUILD=0 FUZZ_JOBS=$JOBS scripts/fuzz.sh "$FUZZ_SECONDS"
+  else
+    FUZZ_JOBS=$JOBS JOBS_BUILD=$JOBS scripts/fuzz.sh "$FUZZ_SECONDS"
+  fi
 fi
-stage "all stages passed"
+end_stage
+echo "== test.sh: all stages passed in $(( ($(date +%s) - T0) / 60 ))m$(( ($(date +%s) - T0) % 60 ))s: ${TIMES[*]/%/;}"

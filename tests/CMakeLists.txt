@@ -6,9 +6,20 @@ function(guidesim_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main guidesim_warnings)
   # Shared test helpers live under tests/ (sim/builders.h, sim/run.h, render/scenes.h, ...).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # A test's own code is setting up and checking; what it tests is in lib/, built at the
+  # build's level. -O1 compiles a test file in 0.65-0.8 of -O3's time (GCC 12: 7.2 -> 4.8 s,
+  # 7.6 -> 4.9 s, 4.8 -> 3.9 s for three of them) and the suite runs as fast.
+  target_compile_options(${name} PRIVATE -O1)
+  # GUIDESIM_SANITIZED: 1 in a sanitizer build (tests/sanitized.h).
+  if(GUIDESIM_SANITIZE)
+    set(sanitized 1)
+  else()
+    set(sanitized 0)
+  endif()
   target_compile_definitions(${name} PRIVATE
     GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GUIDESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    GUIDESIM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    GUIDESIM_SANITIZED=${sanitized})
   if(T_LABELS)
     gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
       PROPERTIES LABELS "${T_LABELS}")

@@ -9,6 +9,7 @@
 #include "app/run_guidesim.h"
 #include "core/image.h"
 #include "io/png.h"
+#include "sanitized.h"
 #include "shot/compare.h"
 #include "temp_dir.h"
 
@@ -107,6 +108,10 @@ TEST_F(CompareCli, BirdTwoLabelledPanelsThatPart) {
 // Simply Implicit: the ball knocks the soft bodies off the plank; at 5 s the timed ball lags
 // the guided one and the knocked bodies lie elsewhere.
 TEST_F(CompareCli, SimplyImplicitTwoLabelledPanelsThatPart) {
+  if (test::kSanitized) {
+    GTEST_SKIP() << "the Release stage runs it; under the sanitizers the comparison's panels "
+                    "and labels are drawn by the other CompareCli tests";
+  }
   const auto& dir = dir_;
   const test::CmdResult r =
       Guidesim("render " + ShellQuote(kScenes + "simply_implicit.yaml") +

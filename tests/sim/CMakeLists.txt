@@ -29,16 +29,17 @@ guidesim_test(sim_stack_test SOURCES stack_test.cpp LIBS guidesim_sim)
 
 # The physics fuzzer (tests/sim/physics_fuzz.cpp): random valid scenes held to the physics'
 # invariants, after the kept failing cases of tests/sim/physics_fuzz_cases. In CI a fixed
-# budget of 100 scenes (seeds 1 to 100: the same scenes on every machine, about 15 s in Release; 20 under the sanitizers, where a scene costs about 15 times more);
+# budget of 100 scenes (seeds 1 to 100: the same scenes on every machine, about 15 s in Release; 10 under the sanitizers, where a scene costs about 15 times more);
 # to explore further, run build/tests/sim/physics_fuzz --seconds 600 --seed N. It prints how
 # many scenes ran; a failing scene is saved in the build folder's physics_fuzz_failures/ (keep
 # it in physics_fuzz_cases/ once fixed; tests/sim/physics_fuzz_open/ holds those not fixed yet).
 add_executable(physics_fuzz physics_fuzz.cpp)
 target_link_libraries(physics_fuzz PRIVATE guidesim_sim guidesim_scene guidesim_warnings)
 target_compile_definitions(physics_fuzz PRIVATE GUIDESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Under the sanitizers a scene costs about 15 times more: the first 20 seeds there.
+# Under the sanitizers a scene costs about 15 times more: the first 10 seeds there (20 took
+# 131 s with three sweeps per substep), after the kept cases.
 if(GUIDESIM_SANITIZE)
-  set(GUIDESIM_PHYSICS_FUZZ_COUNT 20)
+  set(GUIDESIM_PHYSICS_FUZZ_COUNT 10)
 else()
   set(GUIDESIM_PHYSICS_FUZZ_COUNT 100)
 endif()

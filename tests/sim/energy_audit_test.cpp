@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "sanitized.h"
 #include "sim/builders.h"
 #include "sim/world.h"
 
@@ -121,8 +122,9 @@ TEST(EnergyAudit, NoDeformableContactGainsEnergy) {
   auto log_uniform = [&](double lo, double hi) {
     return lo * std::pow(hi / lo, u(rng));
   };
-  // 200 cases take ~3 s (Release); 1200 (tried once) gave a worst gain of 1.05e-3.
-  constexpr int kCases = 200;
+  // 200 cases take ~3 s (Release); 1200 (tried once) gave a worst gain of 1.05e-3. Under the
+  // sanitizers (84 s for 200) the first 50, the same cases.
+  const int kCases = test::SanitizedShare(200, 4);
   int failures = 0, contacts = 0;
   double worst = -1e300;
   for (int i = 0; i < kCases; ++i) {
@@ -181,7 +183,8 @@ TEST(EnergyAudit, NoContactGainsMoreThanTheActuatorsWork) {
   std::mt19937_64 rng(2305);
   std::uniform_real_distribution<double> u(0, 1);
   auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, u(rng)); };
-  constexpr int kCases = 40;
+  // Under the sanitizers (28 s for 40) the first 20, the same cases.
+  const int kCases = test::SanitizedShare(40, 2);
   int contacts = 0, failures = 0;
   double worst = -1e300, work_total = 0;
   for (int i = 0; i < kCases; ++i) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "scene/loader.h"
+#include "sanitized.h"
 #include "sim/state_io.h"
 #include "sim/world.h"
 
@@ -61,7 +62,8 @@ TEST(Restart, BirdHitByBallsContinuesBitForBit) {
 }
 
 TEST(Restart, SimplyImplicitContinuesBitForBit) {
-  ExpectRestartIsExact(Load("simply_implicit"), 200, 1000);
+  // Under the sanitizers (60 s whole) 100 steps after the restore instead of 1000.
+  ExpectRestartIsExact(Load("simply_implicit"), 200, test::SanitizedShare(1000, 10));
 }
 
 TEST(Restart, KnockdownContinuesBitForBit) {

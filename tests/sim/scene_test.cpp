@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <initializer_list>
 
+#include "sanitized.h"
 #include "scene/loader.h"
 #include "sim/world.h"
 
@@ -44,6 +45,10 @@ void ExpectEveryToyOnTheFloor(const char* scene, std::initializer_list<const cha
 }
 
 TEST(scenes, SimplyImplicitKnocksEveryToyToTheFloor) {
+  if (test::kSanitized) {
+    GTEST_SKIP() << "the Release stage runs it; under the sanitizers the soft Simply Implicit "
+                    "is simulated and drawn by the regress test";
+  }
   ExpectEveryToyOnTheFloor("simply_implicit.yaml", {"cube", "drum", "bead", "pill", "brick"});
 }
 
