@@ -12,8 +12,9 @@
 // and the cores themselves stay in the rigid contact solver as speculative contacts: they
 // push only once a compression would exceed the flesh (kind "core"), so nothing passes through.
 // The substep count of a timestep is raised so that omega h <= kOmegaH (0.3) for the stiffest
-// pair (omega^2 = contact stiffness / reduced mass at the compression the impact will reach,
-// gravity's and the actuators' push included), where the explicit force is exact (the
+// pair (omega^2 = contact stiffness / the pair's effective mass along the normal at its
+// centre of pressure, at the compression the impact will reach, gravity's and the actuators'
+// push included), where the explicit force is exact (the
 // research note: e within 1.2e-3 up to omega h = 0.5); a compliant solve would not be. The
 // Hunt-Crossley damping is kept from overshooting (flesh.cpp, LimitDamping).
 #include <vector>
