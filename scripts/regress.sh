@@ -6,6 +6,10 @@
 # if any frame is off. Runs in the CTest suite.
 #   scripts/regress.sh            check
 #   scripts/regress.sh --update   re-render the references on purpose (then review and commit)
+#   REGRESS_FRAMES=last scripts/regress.sh   only the last frame of each scene: every scene
+#                                 simulated once, whole (the sanitized stage of scripts/test.sh:
+#                                 there each render costs 10-20 times more; the Release stage
+#                                 checks all three)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 UPDATE=0
@@ -29,7 +33,9 @@ while IFS= read -r scene; do
   count=$("$BIN" check "$scene" | sed -nE 's/^frames: ([0-9]+) .*/\1/p')
   [ -n "$count" ] || { echo "FAILED  $scene: guidesim check failed" | tee -a "$report"; status=1; continue; }
   dest="$OUT/frames/$name"
-  for f in 0 $(( (count - 1) / 2 )) $(( count - 1 )); do
+  frames=(0 $(( (count - 1) / 2 )) $(( count - 1 )))
+  [ "${REGRESS_FRAMES:-all}" = last ] && frames=($(( count - 1 )))
+  for f in "${frames[@]}"; do
     "$BIN" render "$scene" -o "$dest" --frames "$f:$f" --width 160 --height 90 --samples 1 -q --force \
       >>"$OUT/render.log" 2>&1 || { echo "FAILED  $scene: render of frame $f failed" | tee -a "$report"; status=1; }
   done
@@ -39,7 +45,12 @@ while IFS= read -r scene; do
     echo "updated $GOLDEN/$name" | tee -a "$report"
     continue
   fi
-  if "$BIN" diff "$GOLDEN/$name" "$dest" "${TOL[@]}" --out "$OUT/heatmaps/$name" >>"$report" 2>&1; then
+  ref="$GOLDEN/$name" new="$dest"
+  if [ "${REGRESS_FRAMES:-all}" = last ]; then
+    png=$(printf 'frame_%05d.png' $(( count - 1 )))
+    ref="$GOLDEN/$name/$png" new="$dest/$png"
+  fi
+  if "$BIN" diff "$ref" "$new" "${TOL[@]}" --out "$OUT/heatmaps/$name" >>"$report" 2>&1; then
     echo "ok      $scene"
   else
     echo "FAILED  $scene (see $report, heat maps in $OUT/heatmaps/$name)"

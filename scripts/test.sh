@@ -10,8 +10,9 @@
 #      which stage 1 did, and take minutes), the guidesim binary the tests run included; the
 #      libFuzzer targets are built there too (-DGUIDESIM_FUZZ=ON: libFuzzer with ASan + UBSan,
 #      lib/ compiled once for both);
-#   3. each libFuzzer target for $FUZZ_SECONDS (default 60) from the seed corpus (scripts/fuzz.sh,
-#      the targets of stage 2; with SANITIZE=0 it builds its own folder, build-fuzz).
+#   3. each libFuzzer target for $FUZZ_SECONDS (default 60) from the seed corpus, the three at
+#      once (scripts/fuzz.sh, the targets of stage 2; with SANITIZE=0 it builds its own folder,
+#      build-fuzz, and runs $JOBS at a time).
 # Each stage prints its time when it ends, and the last line the time of every stage.
 #   scripts/test.sh            everything (CI: bash .ci/run)
 #   scripts/test.sh -R scene   only the tests matching a CTest regex, in stages 1 and 2 (extra
@@ -74,8 +75,9 @@ fi
 if [ "$FUZZ_SECONDS" != 0 ]; then
   stage "3/3-fuzz fuzzing, ${FUZZ_SECONDS} s per target"
   if [ "$SANITIZE" != 0 ]; then
-    # The targets stage 2 built, beside the sanitized tests.
-    FUZZ_BUILD_DIR=$ASAN_BUILD_DIR FUZZ_BUILD=0 FUZZ_JOBS=$JOBS scripts/fuzz.sh "$FUZZ_SECONDS"
+    # The targets stage 2 built, beside the sanitized tests; the three at once (on 2 cores each
+    # has about 2/3 of one for its time).
+    FUZZ_BUILD_DIR=$ASAN_BUILD_DIR FUZZ_BUILD=0 FUZZ_JOBS=3 scripts/fuzz.sh "$FUZZ_SECONDS"
   else
     FUZZ_JOBS=$JOBS JOBS_BUILD=$JOBS scripts/fuzz.sh "$FUZZ_SECONDS"
   fi

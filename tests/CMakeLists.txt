@@ -48,8 +48,16 @@ add_subdirectory(security)
 # The image regression set (scripts/regress.sh): shipped scenes against tests/golden/scenes.
 add_test(NAME regress COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regress.sh
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Under the sanitizers only each scene's last frame: every scene simulated once, whole (the
+# three frames simulated each scene 1.5 times over, 137 s there).
+if(GUIDESIM_SANITIZE)
+  set(regress_frames last)
+else()
+  set(regress_frames all)
+endif()
 set_tests_properties(regress PROPERTIES
-  ENVIRONMENT "GUIDESIM=${PROJECT_BINARY_DIR}/app/guidesim;OUT=${PROJECT_BINARY_DIR}/regress"
+  ENVIRONMENT
+  "GUIDESIM=${PROJECT_BINARY_DIR}/app/guidesim;OUT=${PROJECT_BINARY_DIR}/regress;REGRESS_FRAMES=${regress_frames}"
   TIMEOUT 600)
 
 # scripts/render-all.sh: renders the scenes it is given in parallel, fails if one fails.
