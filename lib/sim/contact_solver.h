@@ -89,10 +89,11 @@ struct ContactSolverSettings {
   // spring may be stiff only as far as the sweeps converge: with one sweep it went unstable
   // past 125 Hz (a quarter of the default substep rate) and 0.4 m boxes stood up to about
   // 11.6 m (a column of 30 drifted 13.7 cm in 8 s; in the pile of 4000, 20 m columns of 0.5 m
-  // boxes toppled). Three sweeps hold 200 Hz (pyramid of 20 rows at rest within 2 mm/s), which
-  // stands about 2^(2/3) = 1.6 times taller: the column of 30 drifts 1.2 mm, the pile of 4000
-  // stands. Critical damping: ratio 2 jittered there (and ratio 10 left a pyramid's boxes
-  // jittering at 4 cm/s at one sweep).
+  // boxes toppled). Three sweeps hold 200 Hz (a pyramid of 20 rows at rest within 1 mm/s):
+  // 2.56 times the stiffness, so about 2.56^(1/3) = 1.37 times taller (15.9 m for 0.4 m boxes):
+  // the column of 30 drifts 0.5 mm, the pile of 4000 stands. Critical damping: with two sweeps
+  // at 175 Hz, ratio 2 left the pyramid jittering at 0.1 m/s where ratio 1 held it at rest (and
+  // ratio 10 left a pyramid's boxes jittering at 4 cm/s at one sweep).
   ContactSoftness softness;
   int iterations = 3;              // biased sweeps per substep (World::Substep)
   double max_push_speed = 3;       // fastest push-out of an overlap (unit: m/s)

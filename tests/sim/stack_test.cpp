@@ -104,7 +104,7 @@ TEST(Stacks, ColumnOfTwentyStands) { CheckColumn(20, 0.01); }
 // 30 boxes, 12 m, within 2 cm (Bullet 3.24: 17 cm of drift). A column of soft contacts is an
 // elastic column under its own weight, and buckles past Greenhill's height (q L^3 = 7.84 EI);
 // with one sweep at 125 Hz (0.4 m boxes stood up to about 11.6 m) it drifted 13.7 cm. Three
-// sweeps at 200 Hz stand about 1.6 times taller (docs/physics.md, "Tall stacks").
+// sweeps at 200 Hz stand about 1.37 times taller (docs/physics.md, "Tall stacks").
 TEST(Stacks, ColumnOfThirtyStands) { CheckColumn(30, 0.02); }
 
 // A 2D pyramid of 20 rows (210 cubes of 0.5 m, 1 cm apart in a row), resting, 5 s.
