@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <vector>
 
-#include "sanitized.h"
 #include "sim/builders.h"
 #include "sim/run.h"
 #include "sim/world.h"
@@ -111,9 +110,7 @@ TEST(Stacks, ColumnOfThirtyStands) { CheckColumn(30, 0.02); }
 TEST(Stacks, PyramidOfTwentyRowsStands) {
   const int rows = 20;
   const double s = 0.5, gap = 0.01;
-  // Under the sanitizers (19 s for 5 s) 1.5 s of rest.
-  const double seconds = test::kSanitized ? 1.5 : 5.0;
-  Model m = EmptyModel(seconds);
+  Model m = EmptyModel(5);
   m.bodies.push_back(Ground());
   m.bodies[0].friction = 0.6;
   for (int row = 0; row < rows; ++row) {
@@ -129,7 +126,7 @@ TEST(Stacks, PyramidOfTwentyRowsStands) {
   World w(m);
   std::vector<Vec3> start;
   for (size_t i = 1; i <= n; ++i) start.push_back(w.state().bodies[i].x);
-  Advance(w, seconds);
+  Advance(w, 5.0);
   double worst = 0, speed = 0;
   for (size_t i = 1; i <= n; ++i) {
     worst = std::max(worst, (w.state().bodies[i].x - start[i - 1]).norm());
