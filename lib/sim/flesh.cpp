@@ -172,16 +172,38 @@ deform::Patch FleshContacts::Evaluate(FleshPair& p, const std::vector<SolverBody
 }
 
 
+// The impact of pair p (sim/impact.h): its elastic force sampled along the normal at
+// compressions x_j = x0 + (t - x0) 2^(j - kProbes), j = 1..kProbes, t the thinner flesh (one
+// more sample each time, the shallowest first, until the energy is spent), the body a moved
+// by `gap` + x_j - x0 towards b. `start`: the state's own compression and force.
+ImpactPrediction FleshContacts::ProbeImpact(FleshPair& p, const std::vector<SolverBody>& bodies,
+                                            const ForceSample& start, double gap, double t,
+                                            double energy, double push) {
+  std::vector<ForceSample>& s = probe_samples_;
+  s.assign(1, start);
+  ImpactPrediction out;
+  for (int j = 1; j <= kProbes; ++j) {
+    const double x = start.x + (t - start.x) * std::ldexp(1.0, j - kProbes);
+    const deform::Patch probe = Evaluate(p, bodies, false, -(gap + x - start.x) * p.normal);
+    s.push_back({x, probe.touching ? probe.elastic_force.norm() : 0.0});
+    // From the touch, the first segment's exponent is the next one's: two samples.
+    if (start.force > 0 || s.size() > 2) out = PredictImpact(s, energy, push);
+    if (out.reached) break;
+  }
+  return out;
+}
+
 // omega^2 = K / mu at the compression the impact will reach (shared/research/implicit-model.md,
-// section 2, "Adaptive substeps"): the pair's force is taken as a power law F = c d^m near its
-// state (m = K d / F from the quadrature, 2 for a ball, 1 for a flat face), its energy
-// U = F d / (m + 1), and the deepest compression follows from the energy balance
+// section 2, "Adaptive substeps"), mu the mass the contact moves along its normal at its
+// centre of pressure. The deepest compression follows from the energy balance
 // U(d_max) = U(d) + mu u^2 / 2 + mu a (d_max - d), u the closing speed and a the closing
 // acceleration the bodies' own forces give (gravity, actuators: `accelerations`), which keeps
-// pressing all through the timestep. A pair still apart is predicted to touch when its gap
-// closes within the timestep under u and a (so a hop that turns over and lands inside one
-// timestep is seen), at the speed sqrt(u^2 + 2 a gap); it is probed at a compression of half
-// the thinner flesh for its c and m.
+// pressing all through the timestep. A pair pressed takes its force as a power law
+// F = c d^m near its state (m = K d / F from the quadrature, 2 for a ball, 1 for a flat face),
+// U = F d / (m + 1). A pair still apart is predicted to touch when its gap closes within the
+// timestep under u and a (so a hop that turns over and lands inside one timestep is seen), at
+// the speed sqrt(u^2 + 2 a gap); its force is sampled along the normal (ProbeImpact,
+// sim/impact.h), which follows a law that stiffens as it is pressed.
 int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
                                   const std::vector<Vec3>& accelerations, int configured,
                                   int last, double dt, bool* capped) {
@@ -252,18 +274,10 @@ int FleshContacts::ChooseSubsteps(const std::vector<SolverBody>& bodies,
         const auto& fb = model_.flesh[static_cast<size_t>(p.b)];
         double t_min = model_.flesh[static_cast<size_t>(p.a)]->flesh.thickness;
         if (fb) t_min = std::min(t_min, fb->flesh.thickness);
-        const double d_p = 0.5 * t_min;
-        const deform::Patch probe =
-            Evaluate(p, bodies, false, -(std::max(p.gap, 0.0) + d_p) * p.normal);
-        const double dp = probe.depth_a + probe.depth_b;
-        const double fp = probe.elastic_force.norm();
-        if (fp > 0 && probe.stiffness > 0 && dp > 0) {
-          const double m = std::clamp(probe.stiffness * dp / fp, 1.0, 3.0);
-          law = m;
-          const double c = fp / std::pow(dp, m);
-          const double d_max = DeepestCompression(c, m, 0.5 * mu * u2, mu * a);
-          k_max = m * c * std::pow(d_max, m - 1);
-        }
+        const ImpactPrediction hit =
+            ProbeImpact(p, bodies, {0, 0}, std::max(p.gap, 0.0), t_min, 0.5 * mu * u2, mu * a);
+        k_max = hit.stiffness;
+        law = std::clamp(hit.exponent, 1.0, 3.0);
       }
     }
     if (!(k_max > 0)) continue;

@@ -22,6 +22,7 @@
 #include "collision/collision.h"
 #include "deform/contact.h"
 #include "sim/compiled_model.h"
+#include "sim/impact.h"
 #include "sim/solver_body.h"
 
 namespace guidesim {
@@ -85,11 +86,15 @@ class FleshContacts {
   // (symplectic Euler's, corrected) conserved energy is H (1 - (omega h)^2 / 4)-like, so a new
   // h in mid-impact moves the energy by (omega^2 / 4) |h1^2 - h2^2| of the flesh's.
   static constexpr double kHoldOmegaH = 0.1;
+  static constexpr int kProbes = 4;  // the impact's force samples, at most (ProbeImpact)
 
  private:
   deform::Patch Evaluate(FleshPair& p, const std::vector<SolverBody>& bodies, bool refresh_pieces,
                          const Vec3& shift = Vec3::Zero());
   deform::Motion MotionOf(int body, const SolverBody& s) const;
+  ImpactPrediction ProbeImpact(FleshPair& p, const std::vector<SolverBody>& bodies,
+                               const ForceSample& start, double gap, double t, double energy,
+                               double push);
   void QueryPieces(FleshPair& p, const SolverBody& sa, const SolverBody& sb, double reach);
 
   CompiledModel& model_;
@@ -101,6 +106,7 @@ class FleshContacts {
   };
   std::vector<Held> held_;       // Find's scratch: the softened pairs of the timestep before
   bool first_kick_ = false;      // the patches from ChooseSubsteps are the first substep's
+  std::vector<ForceSample> probe_samples_;  // ProbeImpact's scratch
 };
 
 }  // namespace guidesim

@@ -1,4 +1,5 @@
 guidesim_test(sim_mass_test SOURCES mass_test.cpp LIBS guidesim_sim)
+guidesim_test(sim_impact_test SOURCES impact_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_world_test SOURCES world_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_contact_test SOURCES contact_test.cpp LIBS guidesim_sim)
 guidesim_test(sim_mesh_mass_test SOURCES mesh_mass_test.cpp LIBS guidesim_sim guidesim_io)

@@ -1,4 +1,4 @@
-# failed: energy from nowhere at t = 0.18 s: 26.7399 J, started with 11.8454 J
+# failed: energy from nowhere at t = 0.18 s: 13.7763 J, started with 11.8454 J
 # half b0 0.0744517
 # half b1 0.133769
 # physics fuzz, seed 179, its flesh made 3.3 times stiffer (2e9 N/m^3)
