@@ -397,6 +397,7 @@ ShotResult SimulateShot(const Model& model, const SimulateShotOptions& o) {
   };
   if (world->state().step == 0) log_transitions();  // the scripts' start
   world->SetProfile(o.profile);
+  world->SetContactReports(contacts_csv.has_value());
   sampler->SetProfile(o.profile);
   std::string rows;
   Status write_status;

@@ -178,7 +178,7 @@ void World::Step(const SubstepObserver& observer) {
       if (b.inv_mass > 0) b.v += dh * compiled_.model.gravity;
     }
     flesh_.Impulse(&solver_bodies_, dh);
-    AccumulateShiftImpulses(dh);
+    if (reports_on_) AccumulateShiftImpulses(dh);
     StoreSolverBodies();
   }
   // The actuator forces of the state are for the scene's substep count (Guide); a timestep
@@ -697,7 +697,7 @@ void World::Substep(int k) {
       if (p.patch.touching) in_contact_[static_cast<size_t>(p.a)] = in_contact_[static_cast<size_t>(p.b)] = 1;
     }
     if (!pair_now_.empty()) MarkWatchedPairs();
-    AccumulateContactReports();
+    if (reports_on_) AccumulateContactReports();
   }
   StoreSolverBodies();
   ++state_.substep;

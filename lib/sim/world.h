@@ -204,6 +204,10 @@ class World {
     Vec3 normal{0, 1, 0};          // unit, into body_a
   };
   void ContactReports(std::vector<ContactReport>* out) const;
+  // Whether the steps gather the reports (on by default; off, ContactReports gives none and
+  // the physics is the same, bit for bit: a run that writes no contacts CSV saves 5% of a
+  // pile's step).
+  void SetContactReports(bool on) { reports_on_ = on; }
 
   // The deformed surfaces of the deformable bodies at `poses` (a frame between the substeps
   // of the last timestep), in body order, for the bodies touching something; the others show
@@ -275,6 +279,7 @@ class World {
   std::vector<Vec3> accelerations_;     // per body: gravity + actuator force / m (m/s^2)
   // The contact reports of this timestep so far (AccumulateContactReports): force and torque
   // hold the impulses summed over its substeps until the timestep ends.
+  bool reports_on_ = true;
   std::vector<ContactReport> step_reports_;
   std::vector<double> step_report_peak_;  // per step_reports_ entry: its peak substep's key
   std::vector<ContactReport> substep_reports_, merged_reports_;  // scratch

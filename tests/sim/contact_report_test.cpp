@@ -177,5 +177,30 @@ TEST(ContactReport, MeanForceTimesTimestepIsTheImpactImpulse) {
   EXPECT_LT(worst[2], 1e-9);
 }
 
+// A run that writes no contacts CSV skips the reports (World::SetContactReports): the same
+// physics bit for bit, and no report.
+TEST(ContactReport, TurnedOffTheyChangeNothingButTheirAbsence) {
+  const Model model = test::LoadModel(kBounces);
+  World on(model), off(model);
+  off.SetContactReports(false);
+  std::vector<Report> reports;
+  size_t seen = 0;
+  while (on.state().time < on.model().duration - 1e-9) {
+    on.Step();
+    off.Step();
+    on.ContactReports(&reports);
+    seen += reports.size();
+    off.ContactReports(&reports);
+    EXPECT_TRUE(reports.empty());
+    for (size_t i = 0; i < on.state().bodies.size(); ++i) {
+      const BodyState& a = on.state().bodies[i];
+      const BodyState& b = off.state().bodies[i];
+      ASSERT_TRUE(a.x == b.x && a.v == b.v && a.w == b.w && a.q.coeffs() == b.q.coeffs())
+          << "body " << i << " at t = " << on.state().time;
+    }
+  }
+  EXPECT_GT(seen, 10u);
+}
+
 }  // namespace
 }  // namespace guidesim
