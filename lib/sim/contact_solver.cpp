@@ -182,7 +182,8 @@ void ContactSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bi
 
     // Coulomb friction, static and dynamic with one coefficient: the tangential impulse
     // removes the sliding velocity while it stays inside the cone |lambda_t| <= mu lambda_n.
-    if (!friction) continue;
+    // A row that does not push, and held nothing, has a cone of radius 0: it stays at 0.
+    if (!friction || (new_n == 0 && c.lambda_t1 == 0 && c.lambda_t2 == 0)) continue;
     const Vec3 dv = RelativeVelocity(A, c.ra, B, c.rb);
     double t1 = c.lambda_t1 - c.tangent_mass1 * c.t1.dot(dv);
     double t2 = c.lambda_t2 - c.tangent_mass2 * c.t2.dot(dv);
