@@ -87,8 +87,6 @@ bool SwingOf(const J& j, const SolverBody& A, const SolverBody& B, double* angle
   return true;
 }
 
-// A unilateral angular constraint C >= 0 with dC/dt = u . (w_b - w_a), impulse lambda >= 0
-// (+lambda u on the child): speculative while C > 0, soft when violated and use_bias.
 // The impulse a unilateral row of effective mass 1/k adds this sweep, with its accumulated
 // lambda kept >= 0: speculative (bias C/h) while C > 0, soft (bias_rate C) when violated and
 // use_bias. Updates *lambda; returns the impulse to apply.
@@ -109,15 +107,8 @@ double UnilateralStep(double cdot, double C, double k, double h, bool use_bias,
   return applied;
 }
 
-void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
-                     bool use_bias, const Softness& soft, double* lambda) {
-  const double k = u.dot((InvInertia(A) + InvInertia(B)) * u);
-  if (k <= 0) return;
-  const double applied = UnilateralStep(u.dot(B.w - A.w), C, k, h, use_bias, soft, lambda);
-  if (applied != 0) ApplyAngularImpulse(A, B, applied * u);
-}
-
-// The ball's cone row solved through the joint's point: a swing impulse lambda u (a couple)
+// An angular limit row (the ball's cone, the hinge's limits) solved through the joint's
+// point: a swing impulse lambda u (a couple)
 // comes with the point impulse lambda p, p = -K_pp^-1 K_pc, that leaves the anchors' relative
 // velocity as it was, so the row acts with the effective mass of the swing of a body held at
 // the anchor, the Schur complement 1 / k, k = K_cc + K_pc . p (block elimination of the
@@ -125,17 +116,18 @@ void SolveUnilateral(SolverBody& A, SolverBody& B, const Vec3& u, double C, doub
 // as a couple alone, the row saw only the child's inertia about its own centre: for a small
 // ball on a tether, next to nothing against its m L^2 about the anchor, so each sweep's couple
 // mostly spun the ball about itself, the point row that followed swung it on, and a 100
-// degree cone let a 5 cm ball 1 m out swing to 104.6 degrees at 3 m/s. The warm start applies
-// the accumulated impulse the same way, couple and point impulse together.
-struct ConeRow {
+// degree cone let a 5 cm ball 1 m out swing to 104.6 degrees at 3 m/s, and a 50 degree hinge
+// limit let it turn to 54.6 degrees. The warm start applies the accumulated impulse the same
+// way, couple and point impulse together.
+struct LimitRow {
   Vec3 ra{0, 0, 0}, rb{0, 0, 0};  // the anchors' midpoint from each centre of mass (m)
   Vec3 p{0, 0, 0};                // point impulse per unit swing impulse (1/m)
   double k = 0;                   // 1 / effective mass of the swing (1/(kg m^2))
 };
 
 template <typename J>
-bool MakeConeRow(const J& j, const SolverBody& A, const SolverBody& B, const Vec3& u,
-                 ConeRow* row) {
+bool MakeLimitRow(const J& j, const SolverBody& A, const SolverBody& B, const Vec3& u,
+                 LimitRow* row) {
   const Mat3 Ia = InvInertia(A), Ib = InvInertia(B);
   const Vec3 mid = 0.5 * ((A.x + A.q * j.anchor_a) + (B.x + B.q * j.anchor_b));
   row->ra = mid - A.x;
@@ -157,22 +149,23 @@ bool MakeConeRow(const J& j, const SolverBody& A, const SolverBody& B, const Vec
   return row->k > 1e-12 * Kcc;
 }
 
-// The swing impulse `lambda` u with its point impulse (ConeRow).
-void ApplyConeImpulse(SolverBody& A, SolverBody& B, const Vec3& u, const ConeRow& row,
+// The swing impulse `lambda` u with its point impulse (LimitRow).
+void ApplyLimitImpulse(SolverBody& A, SolverBody& B, const Vec3& u, const LimitRow& row,
                       double lambda) {
   ApplyAngularImpulse(A, B, lambda * u);
   ApplyImpulse(A, row.ra, B, row.rb, lambda * row.p);
 }
 
-// The cone row C = cone - swing >= 0: speculative while C > 0, soft when violated and
-// use_bias, as SolveUnilateral, with the swing's effective mass through the point.
+// A limit row C >= 0 (cone - swing, angle - lower, upper - angle) with dC/dt = u . (w_b - w_a):
+// speculative while C > 0, soft when violated and use_bias (UnilateralStep), with the swing's
+// effective mass through the point.
 template <typename J>
-void SolveCone(const J& j, SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
+void SolveLimit(const J& j, SolverBody& A, SolverBody& B, const Vec3& u, double C, double h,
                bool use_bias, const Softness& soft, double* lambda) {
-  ConeRow row;
-  if (!MakeConeRow(j, A, B, u, &row)) return;
+  LimitRow row;
+  if (!MakeLimitRow(j, A, B, u, &row)) return;
   const double applied = UnilateralStep(u.dot(B.w - A.w), C, row.k, h, use_bias, soft, lambda);
-  if (applied != 0) ApplyConeImpulse(A, B, u, row, applied);
+  if (applied != 0) ApplyLimitImpulse(A, B, u, row, applied);
 }
 
 // The bilateral rows of joint j solved together: the point (the anchors coincide; the impulse
@@ -308,14 +301,16 @@ void JointSolver::WarmStart(std::vector<SolverBody>* bodies,
     if (j.type == JointType::kHinge) {
       const Vec3 axis = A.q * j.axis_a;
       L -= axis * axis.dot(L);  // the alignment impulse is perpendicular to the axis
-      L += (imp.lower_impulse - imp.upper_impulse) * axis;
+      LimitRow row;  // the limits' impulses, through the point as they were solved
+      const double limit = imp.lower_impulse - imp.upper_impulse;
+      if (limit != 0 && MakeLimitRow(j, A, B, axis, &row)) ApplyLimitImpulse(A, B, axis, row, limit);
     }
     if (j.type == JointType::kBall && imp.cone_impulse != 0) {
       double angle;
       Vec3 u;
-      ConeRow row;
-      if (SwingOf(j, A, B, &angle, &u) && MakeConeRow(j, A, B, u, &row)) {
-        ApplyConeImpulse(A, B, u, row, imp.cone_impulse);
+      LimitRow row;
+      if (SwingOf(j, A, B, &angle, &u) && MakeLimitRow(j, A, B, u, &row)) {
+        ApplyLimitImpulse(A, B, u, row, imp.cone_impulse);
       }
     }
     if (L.squaredNorm() != 0) ApplyAngularImpulse(A, B, L);
@@ -348,14 +343,14 @@ void JointSolver::Solve(std::vector<SolverBody>* bodies, double h, bool use_bias
     if (j.type == JointType::kHinge && j.has_limits) {
       const Vec3 axis = A.q * j.axis_a;
       const double angle = AngleOf(j, A, B);
-      SolveUnilateral(A, B, axis, angle - j.lower, h, use_bias, soft, &imp.lower_impulse);
-      SolveUnilateral(A, B, -axis, j.upper - angle, h, use_bias, soft, &imp.upper_impulse);
+      SolveLimit(j, A, B, axis, angle - j.lower, h, use_bias, soft, &imp.lower_impulse);
+      SolveLimit(j, A, B, -axis, j.upper - angle, h, use_bias, soft, &imp.upper_impulse);
     }
     if (j.type == JointType::kBall && j.has_cone) {
       double angle;
       Vec3 u;
       if (SwingOf(j, A, B, &angle, &u)) {
-        SolveCone(j, A, B, u, j.cone - angle, h, use_bias, soft, &imp.cone_impulse);
+        SolveLimit(j, A, B, u, j.cone - angle, h, use_bias, soft, &imp.cone_impulse);
       } else {
         imp.cone_impulse = 0;
       }

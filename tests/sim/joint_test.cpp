@@ -172,6 +172,41 @@ TEST(joints, BallConeHoldsAFastSwing) {
   }
 }
 
+// The hinge's limits seen by a small ball (radius 5 cm) 1 m from the hinge, thrown at 3 m/s
+// about the axis against a 50 degree limit in zero gravity: the angle stops at the limit.
+// Solved as a bare couple (the ball's inertia about its own centre, 1/1000 of m L^2), the
+// limit row let it turn to 59.3 degrees; solved through the joint's point, as the cone is.
+double HingeBallOvershoot(double speed) {
+  Model m = EmptyModel(3);
+  m.gravity = Vec3::Zero();
+  m.bodies.push_back(StaticSphere("pivot", 0.05, Vec3(0, 0, 0)));
+  Body bob = SphereBody("bob", 0.05, Vec3(0, -1, 0));
+  bob.velocity = Vec3(speed, 0, 0);
+  m.bodies.push_back(bob);
+  Joint j = MakeJoint(JointType::kHinge, 0, 1, Vec3(0, 0, 0));
+  j.limits = std::array<double, 2>{DegToRad(-50), DegToRad(50)};
+  m.joints.push_back(j);
+  World w(m);
+  double hi = 0, lo = 0, max_sep = 0;
+  Advance(w, 3, [&](const World& world) {
+    hi = std::max(hi, world.JointHingeAngle(0));
+    lo = std::min(lo, world.JointHingeAngle(0));
+    max_sep = std::max(max_sep, world.JointAnchorSeparation(0));
+  });
+  std::printf("ball 1 m out on a hinge at %.0f m/s, limits +-50 deg: angle in [%.3f, %.3f] deg, "
+              "anchors %.2f mm apart at most\n", speed, RadToDeg(lo), RadToDeg(hi), 1e3 * max_sep);
+  EXPECT_LT(max_sep, 1e-3);
+  return std::max(hi, -lo);
+}
+
+TEST(joints, HingeLimitHoldsAFastSwing) {
+  for (const double speed : {1.0, 3.0}) {
+    const double angle = HingeBallOvershoot(speed);
+    EXPECT_GT(angle, DegToRad(49)) << speed;  // it reached the limit
+    EXPECT_LT(angle, DegToRad(50.5)) << speed;
+  }
+}
+
 // Zero gravity: three bodies joined by a limited hinge and a ball joint with a cone, spinning
 // and tumbling: total momentum and angular momentum about the centre of mass stay put.
 TEST(joints, JointsConserveMomentumInZeroGravity) {
