@@ -18,7 +18,8 @@
 //              block, so a joint under a lever-arm load yields with its true effective mass.
 // Position errors are corrected by a soft constraint (Box2D's b2MakeSoft) of kJointHertz,
 // at most a quarter of the substep rate, damping ratio kJointDampingRatio, in the biased
-// sweeps (three per substep, with the contacts'); the relax sweep solves the velocities rigidly with no bias. Accumulated impulses
+// sweeps (three per substep, with the contacts), pushing back at most kJointMaxPushSpeed and
+// kJointMaxPushTurn; the relax sweep solves the velocities rigidly with no bias. Accumulated impulses
 // are kept in world axes and warm-start the next substep.
 //
 // Momentum: every impulse is applied equal and opposite. The point impulse acts on both
@@ -33,6 +34,14 @@ namespace {
 constexpr double kJointHertz = 120;        // stiffness of the position correction (Hz)
 constexpr double kJointHertzCap = 0.25;    // ... at most this times the substep rate
 constexpr double kJointDampingRatio = 2;   // its damping ratio (Box2D's default)
+// The fastest the correction pushes a stretched joint back (as a contact's max_push_speed;
+// BEPU's joints bound theirs the same way): its point by 3 m/s, its rotations by 3 rad/s, so
+// about 2 cm or 1.3 degrees of error before the bound binds. Unbounded, a joint stretched by a
+// violent impact was pulled back faster than the impact had stretched it: a hinge between a
+// 0.116 kg capsule and a 1.11 kg box, its anchor 2 m from the capsule, gained 17% of the
+// scene's energy when the capsule hit the floor (tests/sim/physics_fuzz_cases/seed_9130.yaml).
+constexpr double kJointMaxPushSpeed = 3;   // (unit: m/s)
+constexpr double kJointMaxPushTurn = 3;    // (unit: rad/s)
 // Joints are frictionless: a body's `damping` (air drag) is what brings a chain to rest
 // (docs/physics.md, Joints).
 
@@ -88,15 +97,15 @@ bool SwingOf(const J& j, const SolverBody& A, const SolverBody& B, double* angle
 }
 
 // The impulse a unilateral row of effective mass 1/k adds this sweep, with its accumulated
-// lambda kept >= 0: speculative (bias C/h) while C > 0, soft (bias_rate C) when violated and
-// use_bias. Updates *lambda; returns the impulse to apply.
+// lambda kept >= 0: speculative (bias C/h) while C > 0, soft (bias_rate C, at most
+// kJointMaxPushTurn) when violated and use_bias. Updates *lambda; returns the impulse to apply.
 double UnilateralStep(double cdot, double C, double k, double h, bool use_bias,
                       const Softness& soft, double* lambda) {
   double bias = 0, mass_scale = 1, impulse_scale = 0;
   if (C > 0) {
     bias = C / h;
   } else if (use_bias) {
-    bias = soft.bias_rate * C;
+    bias = std::max(soft.bias_rate * C, -kJointMaxPushTurn);
     mass_scale = soft.mass_scale;
     impulse_scale = soft.impulse_scale;
   }
@@ -221,8 +230,15 @@ void SolveBlock(const J& j, JointImpulse& imp, SolverBody& A, SolverBody& B, boo
     C.template tail<N>() = Cang;
     lambda.template tail<N>() = U.transpose() * imp.angular;
   }
+  Eigen::Matrix<double, R, 1> bias = bias_rate * C;  // the correction, bounded (kJointMaxPush*)
+  const double push = bias.template head<3>().norm();
+  if (push > kJointMaxPushSpeed) bias.template head<3>() *= kJointMaxPushSpeed / push;
+  if constexpr (N > 0) {
+    const double turn = bias.template tail<N>().norm();
+    if (turn > kJointMaxPushTurn) bias.template tail<N>() *= kJointMaxPushTurn / turn;
+  }
   const Eigen::Matrix<double, R, 1> d =
-      -mass_scale * ldlt.solve(cdot + bias_rate * C) - impulse_scale * lambda;
+      -mass_scale * ldlt.solve(cdot + bias) - impulse_scale * lambda;
   imp.linear += d.template head<3>();
   ApplyImpulse(A, ra, B, rb, d.template head<3>());
   if constexpr (N > 0) {
