@@ -380,9 +380,9 @@ void World::Sense(size_t i) {
 // Targets (section 3): each moves forward along its path to stay at the basic distance
 // (angle) from the body, and waits while the body is farther. The rotation target comes first:
 // the translation target is measured from the guided point, which depends on it. A rotation in
-// step with its translation (sync: translation) comes after it instead, so that it follows
-// the translation target of this timestep (FollowTranslation). A disabled actuator's target
-// waits where it is (docs/guidance.md, "Scripts").
+// step with its translation (sync: translation, face_path) comes after it instead, so that it
+// follows the translation target of this timestep (FollowTranslation). A disabled actuator's
+// target waits where it is (docs/guidance.md, "Scripts").
 void World::Target(size_t i) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = compiled_.model.bodies[i];
@@ -396,10 +396,6 @@ void World::Target(size_t i) {
     const Quat& q = state_.bodies[i].q;
     if (!g.rotation_on) {
       // Disabled: the target stays.
-    } else if (ra.face_path) {
-      // face_path: the orientation heading along the translation path at the translation
-      // target (of the previous timestep), math/path_frame.h.
-      g.target_ru = std::max(g.target_ru, g.target_u);
     } else {
       // render --compare timed: the clock's target, which never waits (control/target.h).
       g.target_ru = ra.timed_arrival
@@ -426,11 +422,12 @@ bool World::RotationFollowsTranslation(size_t i) const {
   const GuidanceState& g = state_.guidance[i];
   if (!g.has_rotation || !g.has_translation) return false;
   const RotationActuator& ra = *compiled_.model.bodies[i].rotation_actuator;
-  return !ra.face_path && ra.sync == RotationSync::kTranslation;
+  return ra.face_path || ra.sync == RotationSync::kTranslation;
 }
 
 // sync: translation (docs/guidance.md, "Synchronisation"): key i belongs to translation key i,
-// so the rotation parameter follows the translation target's of this timestep. It still waits
+// so the rotation parameter follows the translation target's of this timestep (face_path
+// takes it as it is: its orientation is the path's at the translation target). It still waits
 // while the body's orientation lags more than the basic angle behind, and never goes back
 // below `floor` (where it was before this timestep). The timed drive follows the timed
 // translation target alone. The translation target was found from the guided point of the
@@ -440,7 +437,11 @@ void World::FollowTranslation(size_t i, double floor) {
   GuidanceState& g = state_.guidance[i];
   const Body& body = compiled_.model.bodies[i];
   const RotationActuator& ra = *body.rotation_actuator;
-  if (g.rotation_on) {
+  if (g.rotation_on && ra.face_path) {
+    // face_path: the orientation heading along the translation path at this timestep's
+    // translation target (math/path_frame.h).
+    g.target_ru = std::max(floor, g.target_u);
+  } else if (g.rotation_on) {
     const Quat frame = ra.relative_to_index >= 0
                            ? state_.bodies[static_cast<size_t>(ra.relative_to_index)].q
                            : Quat::Identity();

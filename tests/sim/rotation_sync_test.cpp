@@ -156,6 +156,26 @@ TEST(FacePath, TheLoopingBoxHeadsAlongItsPath) {
   EXPECT_GT(w.state().guidance[box].target_u, 8.0) << "two laps of the 4-key loop";
 }
 
+// face_path heads along the path at the translation target of the same timestep, as
+// sync: translation does (it used to take the previous timestep's: one step behind).
+TEST(FacePath, FollowsTheTranslationTargetOfTheSameTimestep) {
+  const LoadResult r = LoadScene(std::string(GUIDESIM_SOURCE_DIR) + "/scenes/sync/looping_box.yaml");
+  ASSERT_TRUE(r.model) << r.diagnostics.Format();
+  const size_t box = 1;
+  World w(*r.model);
+  EXPECT_EQ(w.state().guidance[box].target_ru, w.state().guidance[box].target_u);  // t = 0
+  double previous_u = w.state().guidance[box].target_u;
+  int moved = 0;
+  for (int n = 0; n < 200; ++n) {
+    w.Step();
+    const GuidanceState& g = w.state().guidance[box];
+    ASSERT_EQ(g.target_ru, g.target_u) << "step " << n;
+    moved += g.target_u > previous_u;
+    previous_u = g.target_u;
+  }
+  EXPECT_GT(moved, 150);  // the target moved on in most timesteps
+}
+
 // ---- the scene reader ------------------------------------------------------------------
 
 std::string Scene(const std::string& translation, const std::string& rotation) {
