@@ -176,11 +176,11 @@ TEST(joints, BallConeHoldsAFastSwing) {
 // about the axis against a 50 degree limit in zero gravity: the angle stops at the limit.
 // Solved as a bare couple (the ball's inertia about its own centre, 1/1000 of m L^2), the
 // limit row let it turn to 59.3 degrees; solved through the joint's point, as the cone is.
-double HingeBallOvershoot(double speed) {
+double HingeBallOvershoot(double speed, double length = 1, double max_stretch = 1e-3) {
   Model m = EmptyModel(3);
   m.gravity = Vec3::Zero();
   m.bodies.push_back(StaticSphere("pivot", 0.05, Vec3(0, 0, 0)));
-  Body bob = SphereBody("bob", 0.05, Vec3(0, -1, 0));
+  Body bob = SphereBody("bob", 0.05, Vec3(0, -length, 0));
   bob.velocity = Vec3(speed, 0, 0);
   m.bodies.push_back(bob);
   Joint j = MakeJoint(JointType::kHinge, 0, 1, Vec3(0, 0, 0));
@@ -193,9 +193,10 @@ double HingeBallOvershoot(double speed) {
     lo = std::min(lo, world.JointHingeAngle(0));
     max_sep = std::max(max_sep, world.JointAnchorSeparation(0));
   });
-  std::printf("ball 1 m out on a hinge at %.0f m/s, limits +-50 deg: angle in [%.3f, %.3f] deg, "
-              "anchors %.2f mm apart at most\n", speed, RadToDeg(lo), RadToDeg(hi), 1e3 * max_sep);
-  EXPECT_LT(max_sep, 1e-3);
+  std::printf("ball %.1f m out on a hinge at %.0f m/s, limits +-50 deg: angle in [%.3f, %.3f] "
+              "deg, anchors %.2f mm apart at most\n", length, speed, RadToDeg(lo), RadToDeg(hi),
+              1e3 * max_sep);
+  EXPECT_LT(max_sep, max_stretch);
   return std::max(hi, -lo);
 }
 
@@ -204,6 +205,19 @@ TEST(joints, HingeLimitHoldsAFastSwing) {
     const double angle = HingeBallOvershoot(speed);
     EXPECT_GT(angle, DegToRad(49)) << speed;  // it reached the limit
     EXPECT_LT(angle, DegToRad(50.5)) << speed;
+  }
+}
+
+// Between the two: levers from 0.2 to 2 m (the ball's own inertia from 1/40 to 1/4000 of
+// m L^2) and speeds from 1 to 6 m/s (up to 30 rad/s at 0.2 m, where the ball pulls on the
+// joint with 180 g: its soft correction lets it stretch 1.3 mm there, 0.6 mm at 0.5 m).
+TEST(joints, HingeLimitHoldsOverLeversAndSpeeds) {
+  for (const double length : {0.2, 0.5, 2.0}) {
+    for (const double speed : {1.0, 2.0, 6.0}) {
+      const double angle = HingeBallOvershoot(speed, length, 2e-3);
+      EXPECT_GT(angle, DegToRad(49)) << length << " m, " << speed << " m/s";
+      EXPECT_LT(angle, DegToRad(50.5)) << length << " m, " << speed << " m/s";
+    }
   }
 }
 
