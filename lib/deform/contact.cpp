@@ -23,15 +23,18 @@
 //   rho = rho* + sqrt(m/A) sinh(t) otherwise (the sqrt's branch points removed: an entire
 //       integrand), or plain rho where delta is constant or not of that form (cylinder rims).
 //
-// Deformable partner, and curved rigid pieces (spheres, capsules, a cylinder's side: its
-// caps are planar, since no one direction sees both at a rim): S is the graph
+// A rigid cylinder's side (its caps are planar, since no one direction sees both at a rim):
+// integrated in its own coordinates, (phi, y), line by line along its generators (SidePatch).
+//
+// Deformable partner, and curved rigid pieces (spheres, capsules): S is the graph
 // of h = 0 over the plane perpendicular to the normal hint e, h = k_a delta_a - k_b delta_b
 // (pair) or the piece's signed distance (rigid). A polar grid of 32 rays about a centre line
-// inside S; on each line parallel to e, S's point by Newton on h (monotone along e between the
-// cores' support planes; warm-started from the neighbouring ray, bracketed search as the
-// fallback); each ray's rim (delta_a = delta_b = 0) by a 2-D Newton from the previous ray's;
-// Gauss along the ray (the substitution above for rounded cores). The vector area element is
-// grad h / (grad h . e) dA_plane.
+// inside S (the deepest of a few candidate lines: the supports' and, for a rigid piece, its
+// point deepest in the flesh); on each line parallel to e, S's point by Newton on h (monotone
+// along e between the cores' support planes; warm-started from the neighbouring ray,
+// bracketed search as the fallback); each ray's rim (delta_a = delta_b = 0) by a 2-D Newton
+// from the previous ray's; Gauss along the ray (the substitution above for rounded cores).
+// The vector area element is grad h / (grad h . e) dA_plane.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -603,6 +606,45 @@ struct Disk {
   double radius = 0;             // (unit: m)
 };
 
+// The minimum of g on [lo, hi] by golden section (a fixed count: deterministic); *g_min its
+// value. Exact for a unimodal g, a local minimum otherwise.
+template <class G>
+double GoldenMin(G&& g, double lo, double hi, int iterations, double* g_min) {
+  constexpr double kG = 0.6180339887498949;
+  double x1 = hi - kG * (hi - lo), x2 = lo + kG * (hi - lo);
+  double f1 = g(x1), f2 = g(x2);
+  for (int it = 0; it < iterations; ++it) {
+    if (f1 < f2) {
+      hi = x2; x2 = x1; f2 = f1; x1 = hi - kG * (hi - lo); f1 = g(x1);
+    } else {
+      lo = x1; x1 = x2; f1 = f2; x2 = lo + kG * (hi - lo); f2 = g(x2);
+    }
+  }
+  const double m = 0.5 * (lo + hi);
+  *g_min = g(m);
+  return m;
+}
+
+// The angle minimising g (a core's distance along a circle, periodic in 2 pi) from `start`:
+// the least of kCircleAngles equal angles, then golden section between its neighbours.
+template <class G>
+double DeepestOnCircle(G&& g, double start) {
+  constexpr int kCircleAngles = 32;
+  constexpr double step = 2 * kPi / kCircleAngles;
+  double best = start, g_best = g(start);
+  for (int k = 1; k < kCircleAngles; ++k) {
+    const double phi = start + k * step;
+    const double gk = g(phi);
+    if (gk < g_best) {
+      g_best = gk;
+      best = phi;
+    }
+  }
+  double g_m;
+  const double m = GoldenMin(g, best - step, best + step, 48, &g_m);
+  return g_m <= g_best ? m : best;
+}
+
 void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, double offset,
                 const Vec3& foot, const std::vector<Vec3>& cell, const Disk* disk, Acc* acc) {
   const double T = a.f->thickness;
@@ -738,7 +780,41 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
       }
     }
   }
+  if (a.f->core.kind == Core::Kind::kCylinder) {
+    // A cylinder core's rim of K changes form where it meets the core's side extended (rad = r,
+    // at |y| = h + T: from the cap's flat offset to the rim's torus), a kink of the angular
+    // integrand that is no cell corner (the cells are cut by the cap planes alone): on the
+    // line {|y| = h + T} of the piece's plane, rad = r is a quadratic.
+    const Core& core = a.f->core;
+    const Vec3 axis = a.m->rotation.col(1);
+    const Vec3 d = n.cross(axis);
+    const double dd = d.squaredNorm();
+    if (dd > 1e-18) {
+      for (const double side : {1.0, -1.0}) {
+        // The line's point nearest a's origin: n . p = offset, axis . (p - o) = side (h + T).
+        const double c1 = offset, c2 = side * (core.half_length + T) + axis.dot(a.m->origin);
+        const double na = n.dot(axis);
+        const double det = 1 - na * na;
+        const Vec3 p0 = ((c1 - c2 * na) * n + (c2 - c1 * na) * axis) / det;
+        const Vec3 du = d / std::sqrt(dd);
+        // rad^2 = |w - (w . axis) axis|^2, w = p0 + t du - o; du is perpendicular to axis.
+        Vec3 w0 = p0 - a.m->origin;
+        w0 -= axis.dot(w0) * axis;
+        const double qb = w0.dot(du), qc = w0.squaredNorm() - core.radius * core.radius;
+        const double disc = qb * qb - qc;
+        if (!(disc > 0)) continue;
+        for (const double t : {-qb - std::sqrt(disc), -qb + std::sqrt(disc)}) {
+          const Vec3 x = p0 + t * du;
+          bool in_cell = in_disk(x);
+          for (int i = 0; i < nv && in_cell; ++i)
+            in_cell = sc.edge_out[i].dot(x - corners[i]) <= 1e-12 * scale * sc.edge_out[i].norm();
+          if (in_cell) sc.breaks.push_back(x);
+        }
+      }
+    }
+  }
   bool circle_cut = false;  // the disk's circle crosses K's rim
+  Vec3 circle_deepest = Vec3::Constant(kInf);  // the circle's deepest point (cores but a ball)
   if (disk) {
     // The circle's crossings with K's rim inside the cell: from the circle's point nearest the
     // foot (its deepest, for a ball core; the core distance grows from it both ways round),
@@ -749,7 +825,16 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
       return Vec3(disk->centre + disk->radius * (std::cos(phi) * d1 + std::sin(phi) * d2));
     };
     const Vec3 to = foot - disk->centre;
-    const double phi0 = std::atan2(to.dot(d2), to.dot(d1));
+    double phi0 = std::atan2(to.dot(d2), to.dot(d1));
+    if (a.f->core.kind != Core::Kind::kBall) {
+      // Another core's deepest point on the circle need not be the one nearest the foot (a
+      // tilted cylinder's rim over a cap's edge: K, long and thin, crosses the circle away
+      // from it, and the cap got no pressure): the deepest of kCircleAngles equal angles,
+      // refined by golden section between its neighbours.
+      phi0 = DeepestOnCircle([&](double phi) { return dist(on_circle(phi)); }, phi0);
+      circle_deepest = on_circle(phi0);
+      if (dist(circle_deepest) < T) acc->Depth(circle_deepest, a.Depth(circle_deepest));
+    }
     if (dist(on_circle(phi0)) < T && !(dist(on_circle(phi0 + kPi)) < T)) {
       for (const double way : {1.0, -1.0}) {
         double in = 0, out = kPi;
@@ -774,8 +859,8 @@ void PlanarCell(const Body& a, const Motion& mb, double beta, const Vec3& n, dou
     // Inside the region, so that every ray sees one arc (the circle's or K's rim): halfway
     // between the region's point nearest the foot and the mean of the region's corners (the
     // disk's centre when the circle does not cross K's rim).
-    const Vec3 near = in_disk(foot) ? foot
-                                    : Vec3(disk->centre + disk->radius * (foot - disk->centre).normalized());
+    const Vec3 rim_near = disk->centre + disk->radius * (foot - disk->centre).normalized();
+    const Vec3 near = in_disk(foot) ? foot : circle_deepest.allFinite() ? circle_deepest : rim_near;
     if (sc.breaks.empty()) {
       c = disk->centre;
     } else {
@@ -942,6 +1027,40 @@ void ClipHalfPlane(const std::vector<Vec3>& in, const Vec3& m, double c, double 
 // cut along the core's kink planes (body x_i = +-c, where the core's nearest feature changes)
 // into cells: in each the rim is smooth and the depth has one closed form, integrated about the
 // foot of that cell's feature.
+// The piece's deepest point in the flesh when the foot is off the piece (S's deepest there,
+// depth_a, which no cell's centre need be: a cylinder's core near a box's corner reported
+// 16.7 mm of 17.4). The distance to the core is convex over the plane, least at the foot: with
+// the foot outside the piece, the piece's least is on its boundary, on an edge (golden
+// section along each, within the disk) or on the disk's circle (PlanarCell finds that one).
+void PieceDeepest(const Body& a, const std::vector<Vec3>& polygon, const Disk* disk, Acc* acc) {
+  const double T = a.f->thickness;
+  const Vec3 oa = a.m->origin;
+  const int nv = static_cast<int>(polygon.size());
+  for (int i = 0; i < nv; ++i) {
+    const Vec3& v0 = polygon[i];
+    const Vec3 e = polygon[(i + 1) % nv] - v0;
+    const double ee = e.squaredNorm();
+    if (!(ee > 0)) continue;
+    double t0 = 0, t1 = 1;
+    if (disk) {
+      const Vec3 w = v0 - disk->centre;
+      const double qb = w.dot(e), qc = w.squaredNorm() - disk->radius * disk->radius;
+      const double disc = qb * qb - ee * qc;
+      if (!(disc > 0)) continue;
+      t0 = std::max(0.0, (-qb - std::sqrt(disc)) / ee);
+      t1 = std::min(1.0, (-qb + std::sqrt(disc)) / ee);
+      if (!(t0 < t1)) continue;
+    }
+    // Quick reject by the bounding sphere (as the crossings do).
+    const double tc = std::clamp((oa - v0).dot(e) / ee, t0, t1);
+    if ((v0 + tc * e - oa).norm() >= a.Bound()) continue;
+    double g_min;  // 16 steps: to 5e-4 of the edge, and the depth to its square
+    const double t =
+        GoldenMin([&](double tt) { return T - a.Depth(v0 + tt * e); }, t0, t1, 16, &g_min);
+    if (g_min < T) acc->Depth(v0 + t * e, T - g_min);
+  }
+}
+
 void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, double offset,
                  const std::vector<Vec3>* polygon, Acc* acc, const Disk* disk = nullptr) {
   // S is the piece's part inside the flesh, whatever the core does with the piece's plane: a
@@ -969,7 +1088,9 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
   base.clear();
   const double reach = a.Bound() + (a.m->origin - foot).norm();
   if (disk) {
-    if (!((disk->centre - foot).norm() < disk->radius + a.Bound())) return;
+    // Every point of the flesh is within a.Bound() of a's origin (not of the foot: a core
+    // reaching past the cap's plane beside the rim has its foot a core's length away).
+    if (!((disk->centre - project(a.m->origin)).norm() < disk->radius + a.Bound())) return;
     Vec3 t1, t2;
     Tangents(n, &t1, &t2);
     const double r = disk->radius;
@@ -992,7 +1113,11 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
       inside = eo.dot(foot - base[i]) <= 1e-12 * reach * eo.norm();
     }
     if (disk) inside = inside && (foot - disk->centre).norm() <= disk->radius;
-    if (inside) acc->Depth(foot, foot_depth);
+    if (inside) {
+      acc->Depth(foot, foot_depth);
+    } else {
+      PieceDeepest(a, base, disk, acc);
+    }
   }
   // The kink planes that cut the piece's plane.
   const Core& core = a.f->core;
@@ -1049,16 +1174,188 @@ void PlanarPiece(const Body& a, const Motion& mb, double beta, const Vec3& n, do
 }
 
 // ---------------------------------------------------------------------------------------------
+// A rigid cylinder's side, in its own coordinates. S's part on it is
+//   {(phi, y) : |y| <= L, delta_a(P(phi, y)) > 0},  P = c + R_s (R cos phi, y, R sin phi),
+// with the area element R dphi dy and the normal (cos phi, 0, sin phi) out of the cylinder
+// (into a). Along a generator line (phi fixed) the distance to a's convex core is convex in y,
+// so the line's part in the flesh is one interval about its nearest point. Over phi, S is one
+// or more arcs: a box resting on a round post makes a whole ring, a box smaller than the post
+// one arc at each overhanging corner, a corner on the rim one short arc. (A graph over one
+// plane, as the side was integrated before, sees at most the half facing its direction: a box
+// resting on a post was pushed sideways by 1.7 % of its weight at 5 mm, and a box's corner on
+// a rim beside that direction got no side force at all.) The arcs: kSideLines lines over the
+// azimuths the flesh can reach, each local minimum of their distance refined by golden
+// section (an arc narrower than the lines' spacing is found from its deepest line), each arc's
+// ends by bisection. Gauss in phi over each arc (after x = (1 - cos pi s) / 2, which smooths
+// the ends, where the lines' intervals shrink to nothing), Gauss in y over each line's.
+constexpr int kSideLines = 24;         // sample lines over the reachable azimuths
+constexpr int kSideLineSteps = 36;     // golden-section steps of a line's nearest point
+constexpr int kSideEndSteps = 30;      // bisection steps of an arc's end
+constexpr int kSideArcAngles = 24;     // Gauss angles a full turn (at least 8 an arc)
+constexpr int kSidePoints = 6;         // Gauss points along a line's interval
+
+struct SideLine {
+  double g, y;  // the generator line's least distance to the core, and where
+};
+
+struct SideJob {
+  const Body& a;
+  const SurfacePiece& s;
+  double T, R, B;   // the flesh, the side's radius, the flesh's reach from a's origin
+  double ylo, yhi;  // the side's axial span within reach
+
+  Vec3 Point(double phi, double y) const {
+    return s.centre + s.rotation * Vec3(R * std::cos(phi), y, R * std::sin(phi));
+  }
+  double Dist(double phi, double y) const { return T - a.Depth(Point(phi, y)); }
+  SideLine Line(double phi) const {
+    SideLine l;
+    l.y = GoldenMin([&](double y) { return Dist(phi, y); }, ylo, yhi, kSideLineSteps, &l.g);
+    for (const double end : {ylo, yhi}) {  // the minimum may sit on an end (a rim)
+      const double ge = Dist(phi, end);
+      if (ge < l.g) {
+        l.g = ge;
+        l.y = end;
+      }
+    }
+    return l;
+  }
+  // An arc's end between phi_in (its line in the flesh) and phi_out.
+  double EndBetween(double phi_in, double phi_out) const {
+    for (int it = 0; it < kSideEndSteps; ++it) {
+      const double m = 0.5 * (phi_in + phi_out);
+      if (Line(m).g < T) phi_in = m; else phi_out = m;
+    }
+    return 0.5 * (phi_in + phi_out);
+  }
+};
+
+// The side's arcs in the flesh, as [start, end] in phi (start < end; a whole ring is
+// [phi0, phi0 + 2 pi]), from the sample lines over [phi0, phi0 + span] (periodic for a ring);
+// S's deepest points go to acc. Returns their count (at most 2 kSideLines).
+int SideArcs(const SideJob& j, double phi0, double span, bool ring, Acc* acc, double (*arcs)[2]) {
+  const int n = ring ? kSideLines : kSideLines + 1;  // a ring's lines are periodic: no end line
+  SideLine lines[kSideLines + 1];
+  for (int i = 0; i < n; ++i) lines[i] = j.Line(phi0 + span * i / kSideLines);
+  auto at = [&](int i) -> const SideLine& { return lines[ring ? (i % n + n) % n : i]; };
+  auto phi_of = [&](int i) { return phi0 + span * i / kSideLines; };  // i past n: a ring's turn on
+  int n_arcs = 0, inside = 0;
+  for (int i = 0; i < n; ++i) inside += lines[i].g < j.T;
+  if (ring && inside == n) {
+    arcs[0][0] = phi0;
+    arcs[0][1] = phi0 + 2 * kPi;
+    n_arcs = 1;
+  } else {
+    // Runs of lines in the flesh; a ring's, from a line outside it.
+    int first = 0;
+    if (ring) while (lines[first].g < j.T) ++first;
+    const int last = ring ? first + n : n;
+    for (int i = first; i < last; ++i) {
+      if (!(at(i).g < j.T)) continue;
+      int k = i;
+      while (k + 1 < last && at(k + 1).g < j.T) ++k;
+      arcs[n_arcs][0] = i > 0 || ring ? j.EndBetween(phi_of(i), phi_of(i - 1)) : phi0;
+      arcs[n_arcs][1] = k + 1 < last || ring ? j.EndBetween(phi_of(k), phi_of(k + 1)) : phi0 + span;
+      ++n_arcs;
+      i = k;
+    }
+  }
+  // Each local minimum of the lines, refined: S's deepest points (depth_a), and the arcs
+  // between two lines (a minimum of lines outside the flesh that dips into it). Strictly below
+  // the line before: a level ring (a box resting on a post) has none.
+  for (int i = 0; i < n; ++i) {
+    const bool has_prev = ring || i > 0, has_next = ring || i + 1 < n;
+    if ((has_prev && !(lines[i].g < at(i - 1).g)) || (has_next && at(i + 1).g < lines[i].g))
+      continue;
+    const double lo = phi_of(has_prev ? i - 1 : i), hi = phi_of(has_next ? i + 1 : i);
+    double g_m;
+    const double m =
+        GoldenMin([&](double phi) { return j.Line(phi).g; }, lo, hi, kSideLineSteps, &g_m);
+    if (!(g_m < j.T)) continue;
+    const SideLine deepest = j.Line(m);
+    acc->Depth(j.Point(m, deepest.y), j.T - deepest.g);
+    if (lines[i].g < j.T) continue;  // in an arc found already
+    arcs[n_arcs][0] = j.EndBetween(m, lo);
+    arcs[n_arcs][1] = j.EndBetween(m, hi);
+    ++n_arcs;
+  }
+  return n_arcs;
+}
+
+// One arc [start, start + arc] of the side: Gauss in phi (a whole ring: equal angles,
+// periodic; an arc: after x = (1 - cos pi s) / 2), and along each line's interval in the flesh.
+void SideArc(const SideJob& j, const Motion& mb, double beta, double start, double arc, Acc* acc) {
+  const bool whole = arc >= 2 * kPi * (1 - 1e-12);
+  const int want = static_cast<int>(std::ceil(kSideArcAngles * arc / (2 * kPi)));
+  const GaussRule& gphi = Gauss(std::max(8, want));
+  const GaussRule& gy = Gauss(kSidePoints);
+  const int m = whole ? kSideArcAngles : gphi.n;
+  const Vec3 axis = j.s.rotation.col(1);
+  for (int i = 0; i < m; ++i) {
+    double phi, wphi;
+    if (whole) {
+      phi = start + arc * (i + 0.5) / m;
+      wphi = arc / m;
+    } else {
+      const double sx = gphi.x[i];
+      phi = start + arc * 0.5 * (1 - std::cos(kPi * sx));
+      wphi = arc * 0.5 * kPi * std::sin(kPi * sx) * gphi.w[i];
+    }
+    const SideLine l = j.Line(phi);
+    if (!(l.g < j.T)) continue;
+    acc->Depth(j.Point(phi, l.y), j.T - l.g);
+    // The interval's ends: a safeguarded root of delta = 0 on each side of the nearest point.
+    auto minus_depth = [&](double y, double* df) {
+      Vec3 grad;
+      const double d = j.a.Depth(j.Point(phi, y), &grad);
+      *df = -grad.dot(axis);
+      return -d;
+    };
+    const double tol = 1e-14 * j.B;
+    const double y0 = j.Dist(phi, j.ylo) < j.T
+                          ? j.ylo
+                          : SafeRoot(minus_depth, j.ylo, l.y, 0.5 * (j.ylo + l.y), tol);
+    const double y1 = j.Dist(phi, j.yhi) < j.T
+                          ? j.yhi
+                          : SafeRoot(minus_depth, l.y, j.yhi, 0.5 * (l.y + j.yhi), tol);
+    const PlanarJob job{j.a, &mb, beta, j.s.rotation * Vec3(std::cos(phi), 0, std::sin(phi)), acc};
+    for (int k = 0; k < gy.n; ++k) {
+      const double y = y0 + (y1 - y0) * gy.x[k];
+      PlanarSample(job, j.Point(phi, y), j.R * wphi * (y1 - y0) * gy.w[k]);
+    }
+  }
+}
+
+void SidePatch(const Body& a, const Motion& mb, double beta, const SurfacePiece& s, Acc* acc) {
+  const double R = s.radius, L = s.half_length;
+  const Vec3 oa = s.rotation.transpose() * (a.m->origin - s.centre);  // a's origin, local
+  const double B = a.Bound();  // the flesh lies within B of a's origin
+  const SideJob j{a, s, a.f->thickness, R, B, std::max(-L, oa.y() - B), std::min(L, oa.y() + B)};
+  if (!(j.ylo < j.yhi) || !(R > 0)) return;
+  // The azimuths whose lines come within B of a's origin (sideways).
+  const double rho_a = std::hypot(oa.x(), oa.z());
+  const double phi_a = rho_a > 0 ? std::atan2(oa.z(), oa.x()) : 0.0;
+  double half = kPi;
+  if (rho_a > 0) {
+    const double cmin = (R * R + rho_a * rho_a - B * B) / (2 * R * rho_a);
+    if (cmin >= 1) return;
+    if (cmin > -1) half = std::acos(cmin);
+  }
+  double arcs[2 * kSideLines][2];
+  const int n_arcs = SideArcs(j, phi_a - half, 2 * half, half >= kPi, acc, arcs);
+  for (int q = 0; q < n_arcs; ++q) {
+    if (arcs[q][1] > arcs[q][0]) SideArc(j, mb, beta, arcs[q][0], arcs[q][1] - arcs[q][0], acc);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // The graph method.
 
-// The partner's side of h: a deformable body, or a rigid sphere/capsule/cylinder piece.
+// The partner's side of h: a deformable body, or a rigid sphere or capsule piece.
 struct GraphPartner {
   const Body* b = nullptr;            // deformable partner
   const SurfacePiece* piece = nullptr;  // rigid curved piece
   double ka = 0, kb = 0;
-  // A rigid cylinder's side alone (its caps are planar pieces of their own): the distance to
-  // the infinite cylinder, S's points limited to |y| <= half_length (local).
-  bool side_only = false;
 
   // h at P and its gradient; delta_a (and its gradient), delta_b.
   double Eval(const Body& a, const Vec3& P, Vec3* gh, double* da, Vec3* gda, double* db,
@@ -1088,37 +1385,27 @@ struct GraphPartner {
         phi = r - s.radius;
         break;
       }
-      case SurfacePiece::Kind::kCapsule: {
+      default: {  // capsule
         const Vec3 d = q - Vec3(0, std::clamp(q.y(), -s.half_length, s.half_length), 0);
         const double r = d.norm();
         gl = r > 0 ? Vec3(d / r) : Vec3(q.x() > 0 ? 1 : -1, 0, 0);
         phi = r - s.radius;
         break;
       }
-      default: {  // cylinder
-        const double rad = std::hypot(q.x(), q.z());
-        const Vec3 er = rad > 0 ? Vec3(q.x() / rad, 0, q.z() / rad) : Vec3::UnitX();
-        const Vec3 ey(0, q.y() >= 0 ? 1 : -1, 0);
-        const double dx = rad - s.radius, dy = std::abs(q.y()) - s.half_length;
-        if (side_only) {
-          gl = er;
-          phi = dx;
-        } else if (dx > 0 && dy > 0) {
-          const double r = std::hypot(dx, dy);
-          gl = (dx * er + dy * ey) / r;
-          phi = r;
-        } else if (dx > dy) {
-          gl = er;
-          phi = dx;
-        } else {
-          gl = ey;
-          phi = dy;
-        }
-        break;
-      }
     }
     *grad = s.rotation * gl;
     return phi;
+  }
+
+  // The point of the piece's surface nearest to P (world).
+  Vec3 PieceProject(const Vec3& P) const {
+    const SurfacePiece& s = *piece;
+    const Vec3 q = s.rotation.transpose() * (P - s.centre);
+    const double L = s.kind == SurfacePiece::Kind::kSphere ? 0.0 : s.half_length;
+    const Vec3 axial(0, std::clamp(q.y(), -L, L), 0);
+    const Vec3 d = q - axial;
+    const double r = d.norm();
+    return s.centre + s.rotation * (axial + s.radius * (r > 0 ? Vec3(d / r) : Vec3::UnitX()));
   }
 
   // The piece's point maximising e . x (ties: centre of the tied set).
@@ -1128,15 +1415,10 @@ struct GraphPartner {
     constexpr double kTie = 1e-12;
     const double side = std::abs(el.y()) <= kTie ? 0.0 : (el.y() > 0 ? 1.0 : -1.0);
     Vec3 q = Vec3::Zero();
-    switch (s.kind) {
-      case SurfacePiece::Kind::kSphere: q = s.radius * el; break;
-      case SurfacePiece::Kind::kCapsule: q = Vec3(0, side * s.half_length, 0) + s.radius * el; break;
-      default: {
-        q = Vec3(0, side * s.half_length, 0);
-        const double r = std::hypot(el.x(), el.z());
-        if (r > kTie) q += Vec3(el.x() / r, 0, el.z() / r) * s.radius;
-        break;
-      }
+    if (s.kind == SurfacePiece::Kind::kSphere) {
+      q = s.radius * el;
+    } else {
+      q = Vec3(0, side * s.half_length, 0) + s.radius * el;
     }
     return s.centre + s.rotation * q;
   }
@@ -1275,26 +1557,6 @@ struct RayWarm {
 void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, double wtheta,
               Acc* acc, double s0) {
   double rmax = -1, s_rim = 0;
-  double end_limit = kInf;  // a cylinder's side: where the ray reaches the side's end
-  if (j.partner.side_only) {
-    // The side ends at |y| = half_length: along e (perpendicular to the axis) y is constant,
-    // so over the ray it is linear in rho. A ray whose end point is still in the flesh ends
-    // there (no rim search).
-    const SurfacePiece& piece = *j.partner.piece;
-    const Vec3 axis = piece.rotation.col(1);
-    const double y0 = axis.dot(j.x0 - piece.centre), uy = axis.dot(u);
-    if (uy > 0) end_limit = (piece.half_length - y0) / uy;
-    if (uy < 0) end_limit = (-piece.half_length - y0) / uy;
-    if (!(end_limit > 0)) return;
-    if (end_limit < bound) {
-      const double guess = warm->have ? warm->s : s0;
-      const SPoint sp = LinePoint(j, j.x0 + end_limit * u, guess);
-      if (sp.ok && sp.da > 0) {
-        rmax = end_limit;
-        s_rim = sp.s;
-      }
-    }
-  }
   if (!(rmax > 0) && warm->have) {
     double r = warm->rho, t = warm->s;
     if (RimNewton(j, u, bound, &r, &t)) {
@@ -1340,7 +1602,6 @@ void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, dou
     }
     s_rim = s_warm;
   }
-  rmax = std::min(rmax, end_limit);
   if (!(rmax > 0)) return;
   // Radially: rho = sqrt(u^2 - H^2), u = H + (u1 - H) s^2 (s in [0, 1]), H the centre's
   // distance to a's skeleton: for a ball's S on a plane delta_a = T + r - u, so the static
@@ -1389,6 +1650,26 @@ void GraphRay(const GraphJob& j, const Vec3& u, double bound, RayWarm* warm, dou
   warm->s = s_rim;
 }
 
+// The rigid piece's surface point deepest in a's flesh, from `start` (world): alternating
+// projections between a's core and the piece's surface (a fixed count; each step moves to the
+// piece's point nearest the core's point nearest the last), which converge to the nearest pair
+// of a convex core and a convex surface. The graph's other centre candidates (the support
+// points along e) can all miss S where the core meets the piece off their lines: a box's
+// corner 7.7 mm into a capsule beside them got no force at all (pair_kinds_test).
+Vec3 DeepestOnPiece(const Body& a, const GraphPartner& partner, const Vec3& start) {
+  constexpr int kSteps = 24;
+  Vec3 X = partner.PieceProject(start);
+  for (int k = 0; k < kSteps; ++k) {
+    Vec3 grad;
+    const double d = a.Depth(X, &grad);
+    if (!(d < a.f->thickness)) break;  // on the core: as deep as it gets
+    const Vec3 next = partner.PieceProject(X + (a.f->thickness - d) * grad);
+    if ((next - X).squaredNorm() == 0) break;
+    X = next;
+  }
+  return X;
+}
+
 void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, double beta,
                 const Vec3& e, Acc* acc) {
   GraphJob j{a, partner, &mb, beta, e, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0, 0};
@@ -1419,23 +1700,15 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
     j.s_lo = lo;
     j.s_hi = hi;
   }
-  // The centre line: the candidate whose S point is deepest.
-  Vec3 cand[3] = {mid, on_plane(pa), on_plane(pb)};
-  // A cylinder's side: the candidates on it (axial coordinates within the half length).
-  auto onto_side = [&](const Vec3& x, double* axial = nullptr) {
-    const SurfacePiece& piece = *partner.piece;
-    const Vec3 axis = piece.rotation.col(1);
-    const double y = axis.dot(x - piece.centre);
-    const double yc = std::clamp(y, -piece.half_length, piece.half_length);
-    if (axial) *axial = yc;
-    return Vec3(x - (y - yc) * axis);
-  };
-  if (partner.side_only)
-    for (Vec3& x : cand) x = onto_side(x);
-  SPoint sps[3];
+  // The centre line: the candidate whose S point is deepest (for a rigid piece, its point
+  // deepest in the flesh too).
+  Vec3 cand[4] = {mid, on_plane(pa), on_plane(pb), mid};
+  const int n_cand = partner.b ? 3 : 4;
+  if (!partner.b) cand[3] = on_plane(DeepestOnPiece(a, partner, pb));
+  SPoint sps[4];
   double best = 0;
   int best_k = -1;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < n_cand; ++k) {
     j.x0 = cand[k];
     sps[k] = LinePoint(j, cand[k], 0.5 * (j.s_lo + j.s_hi));
     if (sps[k].ok && sps[k].da > best) {
@@ -1455,68 +1728,6 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
   }
   SPoint best_sp = sps[best_k];
   j.x0 = on_plane(best_sp.P);
-  bool end_cut = false;   // a cylinder's side whose end cuts S: S's corners there
-  Vec3 corners[2];
-  if (partner.side_only) {
-    // The centre on the side. Where the side's nearer end cuts S (a rim inside the flesh), S
-    // has two corners on the end line: found by bisection on delta_a along it (a fixed count),
-    // the rays then go in two sectors between them. A centre on the end itself moves off it
-    // to the middle of S's axial extent through it.
-    const SurfacePiece& piece = *partner.piece;
-    const Vec3 axis = piece.rotation.col(1);
-    const double L = piece.half_length;
-    double yc = 0;
-    j.x0 = onto_side(j.x0, &yc);
-    best_sp = LinePoint(j, j.x0, best_sp.s);
-    if (!best_sp.ok || !(best_sp.da > 0)) return;
-    const bool on_end = std::abs(yc) >= L * (1 - 1e-12);
-    const double end_y = yc >= 0 ? L : -L;
-    const Vec3 base = j.x0 + (end_y - yc) * axis;
-    double s_warm = best_sp.s;
-    auto inside = [&](const Vec3& x) {
-      const SPoint sp = LinePoint(j, x, s_warm);
-      if (sp.ok) s_warm = sp.s;
-      return sp.ok && sp.da > 0;
-    };
-    if (on_end || inside(base)) {
-      const Vec3 t = axis.cross(e).normalized();
-      const double reach = a.Bound() + (a.m->origin - base).norm();
-      int found = 0;
-      for (const double side : {1.0, -1.0}) {
-        double w_in = 0, w_out = reach;
-        s_warm = best_sp.s;
-        if (inside(base + side * w_out * t)) break;
-        for (int it = 0; it < 30; ++it) {
-          const double m = 0.5 * (w_in + w_out);
-          if (inside(base + side * m * t)) w_in = m; else w_out = m;
-        }
-        corners[found++] = base + side * 0.5 * (w_in + w_out) * t;
-      }
-      end_cut = found == 2;
-      if (on_end) {
-        const double inward = end_y > 0 ? -1.0 : 1.0;
-        double in = 0, out = 2 * L;
-        s_warm = best_sp.s;
-        if (inside(base + inward * out * axis)) {
-          in = out;
-        } else {
-          for (int it = 0; it < 20; ++it) {
-            const double m = 0.5 * (in + out);
-            if (inside(base + inward * m * axis)) in = m; else out = m;
-          }
-        }
-        j.x0 = base + inward * 0.5 * in * axis;
-        const SPoint moved = LinePoint(j, j.x0, best_sp.s);
-        if (moved.ok && moved.da > 0) {
-          acc->Depth(best_sp.P, best_sp.da);  // the deepest point, on the end
-          best_sp = moved;
-        } else {
-          j.x0 = base;
-          end_cut = false;
-        }
-      }
-    }
-  }
   acc->Depth(best_sp.P, best_sp.da, std::max(0.0, best_sp.db));
   {
     // Rounded cores (ball, capsule) on both sides: the substitution's length, the same for
@@ -1534,28 +1745,6 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
   const double bound = std::min(a.Bound() + (a.m->origin - j.x0 - e.dot(a.m->origin - j.x0) * e).norm(),
                                 partner.Bound(j.x0, e));
   RayWarm warm;
-  if (end_cut) {
-    // Two sectors between S's corners on the side's end: the end line's and S's rim's, each
-    // smooth, Gauss in angle (as many angles a turn as the uniform grid, at least 6 a sector).
-    double th[2];
-    for (int q = 0; q < 2; ++q) {
-      const Vec3 d = corners[q] - j.x0;
-      th[q] = std::atan2(d.dot(j.t2), d.dot(j.t1));
-    }
-    if (th[1] < th[0]) std::swap(th[0], th[1]);
-    const double spans[2][2] = {{th[0], th[1]}, {th[1], th[0] + 2 * kPi}};
-    for (const auto& sector : spans) {
-      const double span = sector[1] - sector[0];
-      const int want = static_cast<int>(std::ceil(kUniformAngles * span / (2 * kPi)));
-      const GaussRule& g = Gauss(std::max(6, want));
-      for (int k = 0; k < g.n; ++k) {
-        const double a_th = sector[0] + span * g.x[k];
-        const Vec3 u = std::cos(a_th) * j.t1 + std::sin(a_th) * j.t2;
-        GraphRay(j, u, bound, &warm, span * g.w[k], acc, best_sp.s);
-      }
-    }
-    return;
-  }
   for (int k = 0; k < kUniformAngles; ++k) {
     const double th = 2 * kPi * (k + 0.5) / kUniformAngles;
     const Vec3 u = std::cos(th) * j.t1 + std::sin(th) * j.t2;
@@ -1604,23 +1793,14 @@ Patch PairPatch(const Flesh& a, const Motion& ma, const Partner& b, const Vec3& 
           break;
         case SurfacePiece::Kind::kCylinder: {
           // A rim is two surfaces meeting at a right angle: each cap is a planar piece (a disk),
-          // the side a graph over the plane through the axis perpendicular to the radial
-          // direction towards a (no single direction sees both the cap and the side).
+          // the side is integrated in its own coordinates (SidePatch).
           const Vec3 axis = s.rotation.col(1);
           for (const double side : {1.0, -1.0}) {
             const Disk cap{s.centre + side * s.half_length * axis, s.radius};
             PlanarPiece(body_a, b.motion, a.damping, side * axis, side * axis.dot(cap.centre),
                         nullptr, &acc, &cap);
           }
-          Vec3 radial = ma.origin - s.centre;
-          radial -= axis.dot(radial) * axis;
-          const double rn = radial.norm();
-          if (!(rn > 1e-12 * (s.radius + s.half_length))) break;  // a's core on the axis
-          GraphPartner gp;
-          gp.piece = &s;
-          gp.ka = a.stiffness;
-          gp.side_only = true;
-          GraphPatch(body_a, gp, b.motion, a.damping, radial / rn, &acc);
+          SidePatch(body_a, b.motion, a.damping, s, &acc);
           break;
         }
         default: {

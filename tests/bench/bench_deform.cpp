@@ -133,16 +133,34 @@ BENCHMARK(BM_SphereOnBoxCorner);
 
 // A rigid cylinder's rim (radius 0.4 m, half height 0.3 m) 5 cm into the flesh at 45 degrees.
 void BM_SphereOnCylinderRim(benchmark::State& state) {
-  SurfacePiece s;
-  s.kind = SurfacePiece::Kind::kCylinder;
-  s.radius = 0.4;
-  s.half_length = 0.3;
-  const std::vector<SurfacePiece> cyl = {s};
+  const std::vector<SurfacePiece> cyl = {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), 0.4, 0.3)};
   Partner b;
   b.pieces = &cyl;
   Run(state, Ball(), At(Vec3(0.4, 0.3, 0) + (kR - 0.05) * Vec3(1, 1, 0).normalized()), b);
 }
 BENCHMARK(BM_SphereOnCylinderRim);
+
+// The box (core 0.4 x 0.2 x 0.1 m) resting flat, d = 1 cm, on a post of radius 0.15 m: the
+// cap's disk and a whole ring of the side under the rim.
+void BM_BoxOnPost(benchmark::State& state) {
+  const std::vector<SurfacePiece> cyl = {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), 0.15, 0.3)};
+  Partner b;
+  b.pieces = &cyl;
+  Run(state, Box(), At(Vec3(0.02, 0.3 + 0.15 - 0.01, 0)), b);
+}
+BENCHMARK(BM_BoxOnPost);
+
+// The box's corner 5 cm into the flesh over the rim of the post above, along the corner's
+// diagonal: an arc of the side and a piece of the cap.
+void BM_BoxCornerOnCylinderRim(benchmark::State& state) {
+  const std::vector<SurfacePiece> cyl = {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), 0.15, 0.3)};
+  Partner b;
+  b.pieces = &cyl;
+  const Vec3 corner = Box().core.half_size;
+  const Vec3 out = Vec3(1, 1, 1).normalized();
+  Run(state, Box(), At(Vec3(0.15, 0.3, 0) - corner + (kT - 0.05) * out), b);
+}
+BENCHMARK(BM_BoxCornerOnCylinderRim);
 
 }  // namespace
 

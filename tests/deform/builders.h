@@ -1,6 +1,7 @@
 #pragma once
 // Builders shared by the tests and the benchmark of lib/deform: flesh of each core kind,
-// a motionless placement, planes and the faces of an axis-aligned box as SurfacePieces.
+// a motionless placement, curved pieces, planes and the faces of an axis-aligned box as
+// SurfacePieces.
 #include <utility>
 #include <vector>
 
@@ -52,6 +53,18 @@ inline Motion At(const Vec3& origin, const Mat3& rotation = Mat3::Identity()) {
   m.com = origin;
   m.rotation = rotation;
   return m;
+}
+
+// A curved rigid piece (sphere, capsule, cylinder) about `centre`, its axis rotation's Y.
+inline SurfacePiece Curved(SurfacePiece::Kind kind, const Vec3& centre, double radius, double half,
+                           const Mat3& rotation = Mat3::Identity()) {
+  SurfacePiece s;
+  s.kind = kind;
+  s.centre = centre;
+  s.radius = radius;
+  s.half_length = half;
+  s.rotation = rotation;
+  return s;
 }
 
 inline SurfacePiece Plane(const Vec3& n, double offset) {

@@ -29,6 +29,7 @@ namespace {
 
 using test::At;
 using test::Ball;
+using test::Curved;
 
 constexpr double kR = 0.25, kT = 0.1, kK = 8e4;
 constexpr double kCore = kR - kT;
@@ -340,15 +341,6 @@ TEST(DeformEdge, BoxCornerSweepOverTheOctantAsQuadsAndAsTriangles) {
 }
 
 // Curved rigid pieces: a cylinder's rim and a capsule's end.
-SurfacePiece Curved(SurfacePiece::Kind kind, const Vec3& centre, double radius, double half) {
-  SurfacePiece s;
-  s.kind = kind;
-  s.centre = centre;
-  s.radius = radius;
-  s.half_length = half;
-  return s;
-}
-
 TEST(DeformEdge, CylinderRimSweep) {
   const double Rc = 0.4, L = 0.3;  // radius and half height, axis y, centre at the origin
   const std::vector<SurfacePiece> cyl = {Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), Rc, L)};

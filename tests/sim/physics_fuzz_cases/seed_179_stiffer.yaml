@@ -2,6 +2,7 @@
 # half b0 0.0744517
 # half b1 0.133769
 # physics fuzz, seed 179, its flesh made 3.3 times stiffer (2e9 N/m^3)
+# fixed: the box's corner pressed the cylinder's rim, where the side's graph saw no S; the pressure then did work (lib/deform/contact.cpp, SidePatch)
 guidesim: 1
 name: fuzz
 duration: 3
