@@ -31,15 +31,16 @@ constexpr double kT = 0.02, kK = 1e5;  // the flesh: 2 cm, N/m^3
 // (a box's core pressed near flat on a box's face) and 1.5 degrees (a cylinder's core on a
 // box's edge): where K is long and thin, the planar cells' 24 Gauss angles a turn are few (48
 // bring the survey's worst to 1.4e-2, at 1.7 times Simply Implicit's run).
-constexpr double kForceTol = 0.08;     // |F - F_exact| / |F_exact|, every pose
-constexpr double kMeanTol = 0.005;     // its mean over the poses
-constexpr double kConeDeg = 2;         // angle between F and F_exact (degrees)
+constexpr double kForceTol = 0.08;  // |F - F_exact| / |F_exact|, every pose
+constexpr double kMeanTol = 0.005;  // its mean over the poses
+constexpr double kConeDeg = 2;      // angle between F and F_exact (degrees)
 
 // visit(P, n, dA): world point, the surface's outward unit normal (into a), area element.
 using Visit = std::function<void(const Vec3&, const Vec3&, double)>;
 
 // The piece's surface at spacing about h, only where it may be within `reach` of `near`.
-void SampleSurface(const SurfacePiece& s, double h, const Vec3& near, double reach, const Visit& visit) {
+void SampleSurface(const SurfacePiece& s, double h, const Vec3& near, double reach,
+                   const Visit& visit) {
   const Mat3& R = s.rotation;
   auto emit = [&](const Vec3& local, const Vec3& n_local, double dA) {
     const Vec3 P = s.centre + R * local;
@@ -54,7 +55,8 @@ void SampleSurface(const SurfacePiece& s, double h, const Vec3& near, double rea
       const int nt = std::max(16, static_cast<int>(std::ceil(2 * kPi * rho / h)));
       for (int j = 0; j < nt; ++j) {
         const double th = 2 * kPi * (j + 0.5) / nt;
-        emit(Vec3(rho * std::cos(th), y, rho * std::sin(th)), Vec3(0, sign, 0), (r / nr) * rho * 2 * kPi / nt);
+        emit(Vec3(rho * std::cos(th), y, rho * std::sin(th)), Vec3(0, sign, 0),
+             (r / nr) * rho * 2 * kPi / nt);
       }
     }
   };
@@ -118,7 +120,8 @@ struct Exact {
   Vec3 deepest{0, 0, 0};
 };
 
-Exact Integrate(const Flesh& f, const Motion& ma, const std::vector<SurfacePiece>& pieces, double h) {
+Exact Integrate(const Flesh& f, const Motion& ma, const std::vector<SurfacePiece>& pieces,
+                double h) {
   Exact e;
   const double reach = BoundingRadius(f) + h;
   const Visit visit = [&](const Vec3& P, const Vec3& n, double dA) {
@@ -180,10 +183,12 @@ std::vector<Partner_> Partners(const Mat3& rotation) {
     s.normal = rotation * s.normal;
     s.offset = s.normal.dot(s.polygon[0]);
   }
-  return {{"sphere", {test::Curved(SurfacePiece::Kind::kSphere, Vec3::Zero(), 0.09, 0, rotation)}},
-          {"capsule", {test::Curved(SurfacePiece::Kind::kCapsule, Vec3::Zero(), 0.07, 0.08, rotation)}},
-          {"cylinder", {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), 0.09, 0.07, rotation)}},
-          {"box", box}};
+  return {
+      {"sphere", {test::Curved(SurfacePiece::Kind::kSphere, Vec3::Zero(), 0.09, 0, rotation)}},
+      {"capsule", {test::Curved(SurfacePiece::Kind::kCapsule, Vec3::Zero(), 0.07, 0.08, rotation)}},
+      {"cylinder",
+       {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), 0.09, 0.07, rotation)}},
+      {"box", box}};
 }
 
 // The hint from b into a at the deepest point: towards a's core (minus the gradient of the
@@ -215,15 +220,20 @@ TEST(DeformPairKinds, EveryCoreOnEveryPieceInRandomPoses) {
         const Vec3 dir = RandomDirection(rng);
         const double target = kT * (0.15 + 0.7 * (k % 4) / 3.0);  // 0.15 T to 0.85 T
         // Bisection on the distance along dir for the deepest compression `target`.
-        double lo = 0, hi = 0.32;  // past every pair's reach
+        double lo = 0, hi = 0.32;          // past every pair's reach
         for (int it = 0; it < 15; ++it) {  // to 10 um
           const double mid = 0.5 * (lo + hi);
-          const double d = Integrate(core.flesh, test::At(mid * dir, ra), partner.pieces, kCoarse).depth;
-          if (d > target) lo = mid; else hi = mid;
+          const double d =
+              Integrate(core.flesh, test::At(mid * dir, ra), partner.pieces, kCoarse).depth;
+          if (d > target)
+            lo = mid;
+          else
+            hi = mid;
         }
         const Motion ma = test::At(0.5 * (lo + hi) * dir, ra);
         const Exact e = Integrate(core.flesh, ma, partner.pieces, kFine);
-        const std::string what = std::string(core.name) + " on " + partner.name + " pose " + std::to_string(k);
+        const std::string what =
+            std::string(core.name) + " on " + partner.name + " pose " + std::to_string(k);
         SCOPED_TRACE(what);
         if (!(e.depth > 0.05 * kT) || e.depth > 0.95 * kT) continue;  // the core reached through
         Partner p;
@@ -235,7 +245,8 @@ TEST(DeformPairKinds, EveryCoreOnEveryPieceInRandomPoses) {
           continue;
         }
         const double rel = (patch.force - e.force).norm() / e.force.norm();
-        const double cone = std::atan2(patch.force.cross(e.force).norm(), patch.force.dot(e.force)) * 180 / kPi;
+        const double cone =
+            std::atan2(patch.force.cross(e.force).norm(), patch.force.dot(e.force)) * 180 / kPi;
         EXPECT_LE(rel, kForceTol) << patch.force.transpose() << " vs " << e.force.transpose();
         EXPECT_LE(cone, kConeDeg);
         EXPECT_NEAR(patch.depth_a, e.depth, 0.02 * kT);
@@ -264,7 +275,8 @@ TEST(DeformPairKinds, EveryCoreOnEveryPieceInRandomPoses) {
 TEST(DeformPairKinds, BoxRestingOnAPostIsPushedStraightUp) {
   const Flesh f = test::BoxFlesh(Vec3(0.15, 0.05, 0.15), kT, kK);
   const double R = 0.09, L = 0.07;
-  const std::vector<SurfacePiece> post = {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), R, L)};
+  const std::vector<SurfacePiece> post = {
+      test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), R, L)};
   Partner p;
   p.pieces = &post;
   for (const double d : {0.002, 0.005, 0.01}) {
@@ -285,7 +297,8 @@ TEST(DeformPairKinds, BoxRestingOnAPostIsPushedStraightUp) {
 TEST(DeformPairKinds, SmallBoxOnAPostPressesFourArcsOfTheSide) {
   const Flesh f = test::BoxFlesh(Vec3(0.07, 0.05, 0.07), kT, kK);  // corners 9.9 cm out
   const double R = 0.09, L = 0.07;
-  const std::vector<SurfacePiece> post = {test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), R, L)};
+  const std::vector<SurfacePiece> post = {
+      test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), R, L)};
   Partner p;
   p.pieces = &post;
   for (const double turn : {0.0, 10.0, 45.0}) {
@@ -299,6 +312,75 @@ TEST(DeformPairKinds, SmallBoxOnAPostPressesFourArcsOfTheSide) {
         << patch.force.transpose() << " vs " << e.force.transpose();
     EXPECT_NEAR(patch.depth_a, e.depth, 1e-4);
   }
+}
+
+// A box's corner and a cylinder's rim rolled over a rigid cylinder's rim (the fuzzer's
+// seed_179_stiffer): the flesh's nearest core point faces the rim from the angle theta,
+// from 15 degrees before the cap's normal to 15 past the side's, in steps of 5 degrees, at a
+// fixed deepest compression. Each pose against the brute-force integral; neighbours no
+// farther apart than their exact difference plus 2 kForceTol |F|.
+TEST(DeformPairKinds, CornersRollOverACylinderRimContinuously) {
+  const double R = 0.09, L = 0.07;
+  const std::vector<SurfacePiece> cyl = {
+      test::Curved(SurfacePiece::Kind::kCylinder, Vec3::Zero(), R, L)};
+  Partner p;
+  p.pieces = &cyl;
+  const Kind cores[] = {{"box corner", test::BoxFlesh(Vec3(0.08, 0.05, 0.06), kT, kK)},
+                        {"cylinder rim", test::CylinderFlesh(0.06, 0.05, kT, kK)}};
+  const Vec3 rim(R, L, 0);
+  int poses = 0;
+  double worst = 0, worst_jump = 0;
+  for (const Kind& core : cores) {
+    // The core's feature that faces the rim, in its body frame (unit), and its extent there.
+    const bool box = core.flesh.core.kind == Core::Kind::kBox;
+    const Core& c = core.flesh.core;
+    const Vec3 feature = box ? Vec3(c.half_size) : Vec3(c.radius, c.half_length, 0);
+    const Vec3 facing = box ? Vec3(1, 1, 1).normalized() : Vec3(1, 1, 0).normalized();
+    for (const double frac : {0.3, 0.7}) {
+      Vec3 prev_f = Vec3::Zero(), prev_exact = Vec3::Zero();
+      for (double deg = -15; deg <= 105 + 1e-9; deg += 5) {
+        const double th = deg * kPi / 180;
+        const Vec3 dir(std::sin(th), std::cos(th), 0);  // from the rim, cap's normal at 0
+        // The core turned so that its feature faces the rim along -dir.
+        const Mat3 ra = Quat::FromTwoVectors(facing, -dir).toRotationMatrix();
+        // Placed so that the feature's point is `gap` from the rim along dir.
+        auto at = [&](double gap) { return test::At(rim + gap * dir - ra * feature, ra); };
+        double lo = 0, hi = kT;  // the gap for the deepest compression frac T, by bisection
+        for (int it = 0; it < 15; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const double d = Integrate(core.flesh, at(mid), cyl, kT / 10).depth;
+          if (d > frac * kT)
+            lo = mid;
+          else
+            hi = mid;
+        }
+        const Motion ma = at(0.5 * (lo + hi));
+        SCOPED_TRACE(testing::Message() << core.name << " at " << deg << " deg, " << frac << " T");
+        const Exact e = Integrate(core.flesh, ma, cyl, kT / 40);
+        const Patch patch = PairPatch(core.flesh, ma, p, dir);
+        ASSERT_TRUE(patch.touching);
+        const double rel = (patch.force - e.force).norm() / e.force.norm();
+        EXPECT_LE(rel, kForceTol) << patch.force.transpose() << " vs " << e.force.transpose();
+        worst = std::max(worst, rel);
+        if (deg > -15) {
+          const double jump = (patch.force - prev_f).norm();
+          const double allowed = (e.force - prev_exact).norm() +
+                                 2 * kForceTol * std::max(e.force.norm(), prev_exact.norm());
+          EXPECT_LE(jump, allowed) << "jump from the previous pose";
+          worst_jump = std::max(worst_jump, (jump - (e.force - prev_exact).norm()) /
+                                                std::max(e.force.norm(), prev_exact.norm()));
+        }
+        prev_f = patch.force;
+        prev_exact = e.force;
+        ++poses;
+      }
+    }
+  }
+  std::printf(
+      "%d poses over a rim: |F - F_exact| <= %.2e |F_exact|, "
+      "neighbour excess <= %.2e |F|\n",
+      poses, worst, worst_jump);
+  EXPECT_EQ(poses, 100);
 }
 
 }  // namespace
