@@ -1670,6 +1670,25 @@ Vec3 DeepestOnPiece(const Body& a, const GraphPartner& partner, const Vec3& star
   return X;
 }
 
+// A deformable pair's point of S nearest both cores, from `start` (world): the midpoint of the
+// cores' nearest points, by alternating projections (a fixed count), where S (delta_a = delta_b
+// for equal stiffness) is deepest. The supports' lines can all miss S: a box's flesh 2 mm into a
+// cylinder's, beside them, got no force at all (pair_kinds_test).
+Vec3 DeepestBetweenCores(const Body& a, const Body& b, const Vec3& start) {
+  constexpr int kSteps = 24;
+  auto onto_core = [](const Body& body, const Vec3& p) {
+    Vec3 grad;
+    const double d = body.Depth(p, &grad);
+    return d < body.f->thickness ? Vec3(p + (body.f->thickness - d) * grad) : p;
+  };
+  Vec3 xb = onto_core(b, start), xa = onto_core(a, xb);
+  for (int k = 0; k < kSteps; ++k) {
+    xb = onto_core(b, xa);
+    xa = onto_core(a, xb);
+  }
+  return 0.5 * (xa + xb);
+}
+
 void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, double beta,
                 const Vec3& e, Acc* acc) {
   GraphJob j{a, partner, &mb, beta, e, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0, 0};
@@ -1700,11 +1719,12 @@ void GraphPatch(const Body& a, const GraphPartner& partner, const Motion& mb, do
     j.s_lo = lo;
     j.s_hi = hi;
   }
-  // The centre line: the candidate whose S point is deepest (for a rigid piece, its point
-  // deepest in the flesh too).
-  Vec3 cand[4] = {mid, on_plane(pa), on_plane(pb), mid};
-  const int n_cand = partner.b ? 3 : 4;
-  if (!partner.b) cand[3] = on_plane(DeepestOnPiece(a, partner, pb));
+  // The centre line: the candidate whose S point is deepest (the supports', and the point of
+  // the piece deepest in the flesh, or of S nearest both cores).
+  const Vec3 deepest = partner.b ? DeepestBetweenCores(a, *partner.b, mid)
+                                 : DeepestOnPiece(a, partner, pb);
+  Vec3 cand[4] = {mid, on_plane(pa), on_plane(pb), on_plane(deepest)};
+  const int n_cand = 4;
   SPoint sps[4];
   double best = 0;
   int best_k = -1;

@@ -16,6 +16,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "deform/builders.h"
@@ -381,6 +382,105 @@ TEST(DeformPairKinds, CornersRollOverACylinderRimContinuously) {
       "neighbour excess <= %.2e |F|\n",
       poses, worst, worst_jump);
   EXPECT_EQ(poses, 100);
+}
+
+// The core's point nearest to the body-frame point p (p itself inside the core).
+Vec3 CoreClosest(const Core& c, const Vec3& p) {
+  switch (c.kind) {
+    case Core::Kind::kBall: {
+      const double n = p.norm();
+      return n > c.radius ? Vec3(p * (c.radius / n)) : p;
+    }
+    case Core::Kind::kCapsule: {
+      const Vec3 axis(0, std::clamp(p.y(), -c.half_length, c.half_length), 0);
+      const Vec3 d = p - axis;
+      const double n = d.norm();
+      return n > c.radius ? Vec3(axis + d * (c.radius / n)) : p;
+    }
+    case Core::Kind::kBox:
+      return p.cwiseMax(-c.half_size).cwiseMin(c.half_size);
+    case Core::Kind::kCylinder: {
+      const double rad = std::hypot(p.x(), p.z());
+      const double s = rad > c.radius ? c.radius / rad : 1.0;
+      return Vec3(p.x() * s, std::clamp(p.y(), -c.half_length, c.half_length), p.z() * s);
+    }
+  }
+  return p;
+}
+
+// The nearest points of two bodies' cores (world), by alternating projections (a fixed count:
+// they converge for convex sets, slowly where two flat faces are nearly parallel).
+std::pair<Vec3, Vec3> CoresClosest(const Flesh& fa, const Motion& ma, const Flesh& fb,
+                                   const Motion& mb) {
+  Vec3 xb = mb.origin, xa = ma.origin;
+  for (int it = 0; it < 4000; ++it) {
+    xa = ma.ToWorld(CoreClosest(fa.core, ma.ToBody(xb)));
+    xb = mb.ToWorld(CoreClosest(fb.core, mb.ToBody(xa)));
+  }
+  return {xa, xb};
+}
+
+// Two deformable bodies of every core kind, equal flesh (T, k), in random poses, their cores
+// D = 2T - d apart (d from 0.1 T to 0.9 T). S = {delta_a = delta_b}: its deepest point is the
+// midpoint of the cores' nearest points, at delta = d / 2 for both. Each pose: a force, along
+// the cores' separation within 30 degrees (a box's face on a box's edge leans), pushing the
+// bodies apart, both depths d / 2, and a shift of 10 um moving the force by no more than the
+// pair's stiffness allows.
+TEST(DeformPairKinds, EveryPairOfFleshesInRandomPoses) {
+  std::mt19937_64 rng(20261226);
+  const std::vector<Kind> cores = Cores();
+  int poses = 0;
+  double worst_depth = 0, worst_jump = 0, worst_angle = 0;
+  for (size_t ia = 0; ia < cores.size(); ++ia) {
+    for (size_t ib = ia; ib < cores.size(); ++ib) {
+      const Flesh& fa = cores[ia].flesh;
+      const Flesh& fb = cores[ib].flesh;
+      for (int k = 0; k < 8; ++k) {
+        const Mat3 ra = RandomRotation(rng), rb = RandomRotation(rng);
+        const Vec3 dir = RandomDirection(rng);
+        const double d = kT * (0.1 + 0.8 * (k % 4) / 3.0);
+        // a moved along dir until its core is 2T - d from b's (bisection on the distance).
+        const Motion mb = test::At(Vec3::Zero(), rb);
+        double lo = 0, hi = 0.5;
+        for (int it = 0; it < 30; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const auto [xa, xb] = CoresClosest(fa, test::At(mid * dir, ra), fb, mb);
+          if ((xa - xb).norm() < 2 * kT - d) lo = mid; else hi = mid;
+        }
+        const Motion ma = test::At(0.5 * (lo + hi) * dir, ra);
+        const auto [xa, xb] = CoresClosest(fa, ma, fb, mb);
+        const Vec3 n = (xa - xb).normalized();  // from b into a
+        const double dd = 2 * kT - (xa - xb).norm();
+        SCOPED_TRACE(testing::Message() << cores[ia].name << " on " << cores[ib].name << " pose "
+                                        << k << ", d = " << dd);
+        Partner p;
+        p.flesh = &fb;
+        p.motion = mb;
+        const Patch patch = PairPatch(fa, ma, p, n);
+        EXPECT_TRUE(patch.touching) << "no force";
+        if (!patch.touching) continue;
+        EXPECT_GT(patch.force.dot(n), 0);
+        const double angle = std::atan2(patch.force.cross(n).norm(), patch.force.dot(n)) * 180 / kPi;
+        EXPECT_LE(angle, 30);
+        EXPECT_NEAR(patch.depth_a, 0.5 * dd, 0.005 * kT);
+        EXPECT_NEAR(patch.depth_b, 0.5 * dd, 0.005 * kT);
+        const double eps = 1e-5;
+        const Motion shifted = test::At(ma.origin + eps * RandomDirection(rng), ra);
+        const Patch moved = PairPatch(fa, shifted, p, n);
+        const double jump = (moved.force - patch.force).norm();
+        EXPECT_LE(jump, 5 * patch.stiffness * eps + 2e-3 * patch.force.norm());
+        worst_depth = std::max({worst_depth, std::abs(patch.depth_a - 0.5 * dd),
+                                std::abs(patch.depth_b - 0.5 * dd)});
+        worst_jump = std::max(worst_jump, jump / (patch.stiffness * eps));
+        worst_angle = std::max(worst_angle, angle);
+        ++poses;
+      }
+    }
+  }
+  std::printf("%d pair poses: depths within %.2e m of d / 2, force within %.1f deg of the "
+              "cores' separation, a 10 um shift moves it by <= %.2f K eps\n",
+              poses, worst_depth, worst_angle, worst_jump);
+  EXPECT_EQ(poses, 80);
 }
 
 }  // namespace
