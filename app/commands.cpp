@@ -483,6 +483,11 @@ int RunRender(const RenderArgs& args) {
       break;
   }
   if (!r.note.empty()) std::cerr << "guidesim render: " << r.note << "\n";
+  if (r.relooked > 0) {
+    std::cerr << "guidesim render: --resume: " << CountOf(r.relooked, "frame", "frames")
+              << " of the folder had been drawn with other options (overlays), drawn again "
+                 "with this run's\n";
+  }
   WarnSubstepsCapped("render", r.substeps_capped);
   const double fps = r.wall > 0 ? r.written / r.wall : 0.0;
   if (args.no_frames) {

@@ -232,10 +232,12 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
     return Fail(exit, std::move(error));
   };
 
-  Manifest manifest = NewShotManifest(m, scene_bytes, 2 * W, H, options.samples);
+  Manifest manifest = NewShotManifest(m, scene_bytes, 2 * W, H, options.samples,
+                                      OverlayNames(options.overlays));
+  const std::string look = FrameLook(2 * W, H, options.samples, manifest.overlays);
   const fs::path manifest_path = dir / "manifest.json";
   if (frames_to_folder) {
-    std::map<std::string, std::string> same_shot;  // --resume is refused: not kept
+    std::map<std::string, FrameEntry> same_shot;  // --resume is refused: not kept
     if (Status s = CheckFramesHaveManifest(folder.folder(), o.force); !s.ok()) {
       return fail_clean(ShotExit::kFailure, s.message());
     }
@@ -323,7 +325,8 @@ ShotResult RenderCompareShot(const Model& m, const RenderShotOptions& o) {
     }
     const std::string name = FrameFileName(a.frame);
     if (frames_to_folder) {
-      submitted.Submit(name, HashHex(HashPoses(a.poses) ^ (HashPoses(b.poses) * 0x9e3779b97f4a7c15ULL)));
+      submitted.Submit(
+          name, {HashHex(HashPoses(a.poses) ^ (HashPoses(b.poses) * 0x9e3779b97f4a7c15ULL)), look});
       if (!writer.Submit((dir / name).string(), std::move(image))) break;
     }
     ++result.written;

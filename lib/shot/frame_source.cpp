@@ -7,6 +7,7 @@
 #include "core/regular_file.h"
 #include "sim/state_io.h"
 #include "shot/shot.h"
+#include "shot/shot_folder.h"
 
 namespace guidesim {
 

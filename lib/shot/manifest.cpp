@@ -18,6 +18,13 @@ std::uint64_t HashPoses(const std::vector<BodyPose>& poses) {
   return h;
 }
 
+std::string FrameLook(int width, int height, int samples, const std::string& overlays) {
+  const int v[3] = {width, height, samples};
+  std::uint64_t h = Fnv1a64(v, sizeof v);
+  h = Fnv1a64(overlays.data(), overlays.size(), h);
+  return HashHex(h);
+}
+
 std::string FrameFileName(std::int64_t frame) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(frame));
@@ -61,6 +68,7 @@ std::string Manifest::ToJson() const {
   j["height"] = height;
   j["samples"] = samples;
   j["frame_count"] = frame_count;
+  j["overlays"] = overlays;
   j["frames"] = nlohmann::ordered_json::object();
   std::string text = j.dump(1);  // ends with "frames": {}, then the closing brace
   if (frames.empty()) return text + "\n";
@@ -71,10 +79,11 @@ std::string Manifest::ToJson() const {
   text.reserve(text.size() + frames.size() * 64 + 8);
   text += "{\n";
   bool first = true;
-  for (const auto& [name, hash] : frames) {
+  for (const auto& [name, entry] : frames) {
     if (!first) text += ",\n";
     first = false;
-    text += "  \"" + name + "\": {\n   \"state_hash\": \"fnv1a64:" + hash + "\"\n  }";
+    text += "  \"" + name + "\": {\n   \"state_hash\": \"fnv1a64:" + entry.state_hash +
+            "\",\n   \"look\": \"fnv1a64:" + entry.look + "\"\n  }";
   }
   text += "\n }\n}\n";
   return text;
@@ -96,6 +105,7 @@ Status Manifest::FromJson(const std::string& text, Manifest* out) {
     out->height = j.at("height").get<int>();
     out->samples = j.at("samples").get<int>();
     out->frame_count = j.at("frame_count").get<int>();
+    out->overlays = j.contains("overlays") ? j.at("overlays").get<std::string>() : "";
     out->frames.clear();
     for (const auto& [name, v] : j.at("frames").items()) {
       std::int64_t frame = 0;
@@ -108,7 +118,11 @@ Status Manifest::FromJson(const std::string& text, Manifest* out) {
       if (!IsHashHex(hash)) {
         return Status::Error("the state hash of " + name + " is not 16 hex digits");
       }
-      out->frames.emplace_hint(out->frames.end(), name, hash);
+      const std::string look = v.contains("look") ? strip(v.at("look").get<std::string>()) : "";
+      if (!look.empty() && !IsHashHex(look)) {
+        return Status::Error("the look of " + name + " is not 16 hex digits");
+      }
+      out->frames.emplace_hint(out->frames.end(), name, FrameEntry{hash, look});
     }
   } catch (const nlohmann::json::exception& e) {
     return Status::Error(std::string("malformed manifest: ") + e.what());

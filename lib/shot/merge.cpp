@@ -186,18 +186,27 @@ ShotResult MergeShot(const Model& m, const MergeShotOptions& o) {
   }
   const Manifest& picture = reference->manifest;
 
-  // Every frame's state hash; two lists must agree (the same scene and binary simulate the same).
-  std::map<std::string, std::pair<std::string, const Listing*>> listed;
+  // Every frame's state hash and look; two lists must agree (the same scene and binary
+  // simulate the same, and one shot is drawn with one set of options).
+  std::map<std::string, std::pair<FrameEntry, const Listing*>> listed;
   for (const Listing& l : kept) {
-    for (const auto& [name, hash] : l.manifest.frames) {
-      auto [it, inserted] = listed.try_emplace(name, hash, &l);
-      if (!inserted && it->second.first != hash) {
+    for (const auto& [name, entry] : l.manifest.frames) {
+      auto [it, inserted] = listed.try_emplace(name, entry, &l);
+      if (!inserted && it->second.first.state_hash != entry.state_hash) {
         return Fail(ShotExit::kFailure,
-                    name + " is listed with two state hashes, " + it->second.first + " by " +
-                        it->second.second->file.string() + " and " + hash + " by " +
-                        l.file.string() +
+                    name + " is listed with two state hashes, " + it->second.first.state_hash +
+                        " by " + it->second.second->file.string() + " and " + entry.state_hash +
+                        " by " + l.file.string() +
                         ": they were not rendered from the same simulation (render that "
                         "chunk again with --force)");
+      }
+      if (!inserted && it->second.first.look != entry.look) {
+        return Fail(ShotExit::kFailure,
+                    name + " is listed with two looks, by " + it->second.second->file.string() +
+                        " (overlays '" + it->second.second->manifest.overlays + "') and by " +
+                        l.file.string() + " (overlays '" + l.manifest.overlays +
+                        "'): its chunks were drawn with other options (render that chunk "
+                        "again with the others' options)");
       }
     }
   }

@@ -62,20 +62,6 @@ ShotResult Fail(ShotExit exit, std::string error) {
 
 }  // namespace
 
-std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model) {
-  std::uint64_t h = Fnv1a64(scene_bytes.data(), scene_bytes.size());
-  // Mesh geometry, as loaded (the files may change while the scene does not).
-  auto add_mesh = [&](const Shape& shape, auto& self) -> void {
-    if (shape.kind == ShapeKind::kMesh && shape.mesh.triangles) {
-      for (const Vec3& v : shape.mesh.triangles->vertices) h = Fnv1a64(v.data(), 3 * sizeof(double), h);
-      for (const auto& t : shape.mesh.triangles->triangles) h = Fnv1a64(t.data(), 3 * sizeof(int), h);
-    }
-    for (const ShapeChild& c : shape.children) self(c.shape, self);
-  };
-  for (const Body& b : model.bodies) add_mesh(b.shape, add_mesh);
-  return h;
-}
-
 CacheIdentity ShotCacheIdentity(const std::string& build_id, std::uint64_t scene_hash,
                                 const Model& model) {
   CacheIdentity id;
@@ -160,14 +146,16 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
   }
 
   // The folder's manifest: what shot its frames belong to (a chunk's: its own, in chunks/).
-  Manifest manifest =
-      NewShotManifest(m, scene_bytes, options.width, options.height, options.samples);
+  Manifest manifest = NewShotManifest(m, scene_bytes, options.width, options.height,
+                                      options.samples, OverlayNames(options.overlays));
+  const std::string look = FrameLook(options.width, options.height, options.samples,
+                                     manifest.overlays);
   const fs::path manifest_file =
       o.chunk ? fs::path(kChunksFolder) / ChunkManifestName(first, last) : fs::path("manifest.json");
   const fs::path manifest_path = dir / manifest_file;
-  std::map<std::string, std::string> existing;  // frames kept by --resume
+  std::map<std::string, FrameEntry> existing;  // frames --resume may keep
   if (frames_to_folder) {
-    std::map<std::string, std::string> same_shot;
+    std::map<std::string, FrameEntry> same_shot;
     if (Status s = CheckFramesHaveManifest(folder.folder(), o.force); !s.ok()) {
       return fail_clean(ShotExit::kFailure, s.message());
     }
@@ -239,12 +227,14 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
       frame_status = overlay.Frame(f, &marks);
       if (!frame_status.ok()) return false;
     }
-    if (auto it = existing.find(name); it != existing.end() && it->second == state_hash) {
+    const FrameEntry entry{state_hash, look};
+    if (auto it = existing.find(name); it != existing.end() && it->second.state_hash == state_hash) {
       Image old;  // --resume: the file must be a valid PNG of the right size, and no link
-      if (folder.folder().IsRegularFile(name) && ReadPng((dir / name).string(), &old).ok() &&
-          old.width == options.width &&
-          old.height == options.height) {
-        manifest.frames[name] = state_hash;
+      if (it->second.look != look) {
+        ++result.relooked;  // drawn with other options (overlays): drawn again
+      } else if (folder.folder().IsRegularFile(name) && ReadPng((dir / name).string(), &old).ok() &&
+                 old.width == options.width && old.height == options.height) {
+        manifest.frames[name] = entry;
         renderer->AdvanceCamera(f);  // a smoothed follow camera sees every frame
         ++result.kept;
         progress.Update(result.written + result.kept);
@@ -264,7 +254,7 @@ ShotResult RenderShot(const Model& m, const RenderShotOptions& o) {
     }
     // Moved, not copied: the renderer makes a new buffer for the next frame.
     if (frames_to_folder) {
-      submitted.Submit(name, state_hash);
+      submitted.Submit(name, entry);
       if (!writer.Submit((dir / name).string(), std::move(image))) return false;
     }
     ++result.written;

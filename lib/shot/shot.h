@@ -21,9 +21,6 @@
 
 namespace guidesim {
 
-// The cache's idea of "the same scene": the scene file's bytes and the geometry of every
-// mesh it reads (FNV-1a 64; an edited mesh file is another scene).
-std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model);
 // The identity a cache of this shot must have (build_id: the caller's, e.g. the version and
 // a hash of its binary).
 CacheIdentity ShotCacheIdentity(const std::string& build_id, std::uint64_t scene_hash,
@@ -45,6 +42,8 @@ struct ShotResult {
   // render
   int written = 0;               // frames rendered by this run (into files, the video or both)
   int kept = 0;                  // frames kept by --resume
+  int relooked = 0;              // --resume: frames of the same state drawn again, their look
+                                 // (overlays, FrameLook) other than this run's
   int listed = 0;                // frames the manifest lists
   std::filesystem::path dir;     // the output folder
   std::int64_t first = 0, last = 0;  // the frames asked for

@@ -109,11 +109,36 @@ void ManifestFrames::Collect(FrameWriter& writer, Manifest* manifest) {
   }
 }
 
+std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model) {
+  std::uint64_t h = Fnv1a64(scene_bytes.data(), scene_bytes.size());
+  // Mesh geometry, as loaded (the files may change while the scene does not).
+  auto add_mesh = [&](const Shape& shape, auto& self) -> void {
+    if (shape.kind == ShapeKind::kMesh && shape.mesh.triangles) {
+      for (const Vec3& v : shape.mesh.triangles->vertices) h = Fnv1a64(v.data(), 3 * sizeof(double), h);
+      for (const auto& t : shape.mesh.triangles->triangles) h = Fnv1a64(t.data(), 3 * sizeof(int), h);
+    }
+    for (const ShapeChild& c : shape.children) self(c.shape, self);
+  };
+  for (const Body& b : model.bodies) add_mesh(b.shape, add_mesh);
+  return h;
+}
+
+std::string OverlayNames(const std::vector<Overlay>& overlays) {
+  static const char* const kNames[] = {"paths", "targets", "trails", "forces", "contacts"};
+  std::string out;
+  for (const Overlay o : overlays) {
+    if (!out.empty()) out += ",";
+    out += kNames[static_cast<int>(o)];
+  }
+  return out;
+}
+
 Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
-                         int height, int samples) {
+                         int height, int samples, const std::string& overlays) {
   Manifest manifest;
   manifest.version = kVersion;
-  manifest.scene_hash = HashHex(Fnv1a64(scene_bytes.data(), scene_bytes.size()));
+  manifest.scene_hash = HashHex(ShotSceneHash(scene_bytes, model));
+  manifest.overlays = overlays;
   manifest.fps = model.fps;
   manifest.width = width;
   manifest.height = height;
@@ -152,7 +177,7 @@ Status CheckFramesHaveManifest(const Folder& folder, bool force) {
 }
 
 Status CheckShotManifest(const Folder& dir, const Manifest& manifest, bool force,
-                         std::map<std::string, std::string>* same_shot_frames,
+                         std::map<std::string, FrameEntry>* same_shot_frames,
                          const Folder* chunks, const std::string& chunk_name) {
   same_shot_frames->clear();
   const Folder& holder = chunks ? *chunks : dir;
@@ -183,13 +208,13 @@ Status CheckShotManifest(const Folder& dir, const Manifest& manifest, bool force
 }
 
 Status CheckChunkManifests(const Folder& dir, const Folder& chunks, const Manifest& manifest,
-                           bool force, std::map<std::string, std::string>* same_shot_frames) {
+                           bool force, std::map<std::string, FrameEntry>* same_shot_frames) {
   same_shot_frames->clear();
   // Names() is sorted: the same message whatever the folder's order.
   for (const std::string& name : chunks.Names()) {
     std::int64_t first = 0, last = 0;
     if (!ParseChunkManifestName(name, &first, &last)) continue;
-    std::map<std::string, std::string> frames;
+    std::map<std::string, FrameEntry> frames;
     if (Status s = CheckShotManifest(dir, manifest, force, &frames, &chunks, name); !s.ok()) {
       return s;
     }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/status.h"
@@ -57,10 +58,17 @@ std::string ChunkManifestName(std::int64_t first, std::int64_t last);
 // The reverse: true when `name` is a chunk manifest's name (as ChunkManifestName spells it).
 bool ParseChunkManifestName(const std::string& name, std::int64_t* first, std::int64_t* last);
 
-// The manifest of a shot about to be rendered (no frames yet): guidesim's version, the hash of
-// the scene file's bytes, the fps, the frames' size and multisampling, the frame count.
+// "The same scene", for the caches and the output folders alike: the scene file's bytes and
+// the geometry of every mesh it reads (FNV-1a 64; an edited mesh file is another scene).
+std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model);
+
+// The manifest of a shot about to be rendered (no frames yet): guidesim's version, the scene's
+// hash (ShotSceneHash), the fps, the frames' size and multisampling, the frame count, and the
+// overlays' names (FrameLook's spelling).
 Manifest NewShotManifest(const Model& model, const std::string& scene_bytes, int width,
-                         int height, int samples);
+                         int height, int samples, const std::string& overlays = "");
+// The overlays' names, comma-separated in the order given ("" none): FrameLook's spelling.
+std::string OverlayNames(const std::vector<Overlay>& overlays);
 
 // When a render rewrites its manifest (every 25 frames, RenderShot): only once the time since
 // the last write is at least 20 times what that write took, so that rewriting a list that
@@ -80,14 +88,14 @@ class ManifestSchedule {
 // The frames handed to a FrameWriter, listed in the manifest only once they are whole on disk.
 class ManifestFrames {
  public:
-  void Submit(const std::string& file_name, const std::string& state_hash) {
-    submitted_[file_name] = state_hash;
+  void Submit(const std::string& file_name, const FrameEntry& entry) {
+    submitted_[file_name] = entry;
   }
   // Moves the frames the writer has finished into manifest->frames.
   void Collect(FrameWriter& writer, Manifest* manifest);
 
  private:
-  std::map<std::string, std::string> submitted_;  // file name -> state hash, being written
+  std::map<std::string, FrameEntry> submitted_;  // file name -> what it shows, being written
 };
 
 // A folder holds one shot: frame files (frame_*.png) with no manifest of a shot beside them
@@ -102,11 +110,11 @@ Status CheckFramesHaveManifest(const Folder& folder, bool force);
 // When it is the same shot, *same_shot_frames gets the frames it lists (what --resume may
 // keep); else it is left empty.
 Status CheckShotManifest(const Folder& dir, const Manifest& manifest, bool force,
-                         std::map<std::string, std::string>* same_shot_frames,
+                         std::map<std::string, FrameEntry>* same_shot_frames,
                          const Folder* chunks = nullptr, const std::string& chunk_name = "");
 // The same for every chunk manifest in the chunks folder (render --chunk): *same_shot_frames
 // gets the frames all those of this shot list.
 Status CheckChunkManifests(const Folder& dir, const Folder& chunks, const Manifest& manifest,
-                           bool force, std::map<std::string, std::string>* same_shot_frames);
+                           bool force, std::map<std::string, FrameEntry>* same_shot_frames);
 
 }  // namespace guidesim

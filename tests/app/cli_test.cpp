@@ -481,6 +481,61 @@ TEST(Cli, ResumeAndStaleFolders) {
   EXPECT_NE(Slurp(dir / "out" / "frame_00005.png"), Slurp(dir / "out" / "frame_00000.png"));
 }
 
+// One definition of the shot: a frame drawn with other overlays is drawn again by --resume,
+// which says so (on main before, `--overlay none --frames 0:2` then `--resume` kept the three
+// frames without their trails); the manifest records each frame's look.
+TEST(Cli, ResumeDrawsAgainTheFramesOfOtherOverlays) {
+  const fs::path dir = Scratch("resume_look");
+  // A guided body, whose path, target and trail the scene's overlays draw.
+  const std::string base = "render " + std::string(GUIDESIM_SOURCE_DIR) +
+                           "/scenes/examples/figure_eight.yaml --width 96 --height 64 -o ";
+  const std::string frames = " --frames 0:4";
+  ASSERT_EQ(Guidesim(base + (dir / "fresh").string() + frames).status, 0);
+  ASSERT_EQ(Guidesim(base + (dir / "bare").string() + frames + " --overlay none").status, 0);
+  // The test can fail: the overlays change the pixels.
+  ASSERT_TRUE(Slurp(dir / "fresh" / "frame_00002.png") != Slurp(dir / "bare" / "frame_00002.png"));
+  const std::string out = (dir / "mixed").string();
+  ASSERT_EQ(Guidesim(base + out + " --frames 0:2 --overlay none").status, 0);
+  const CmdResult r = Guidesim(base + out + frames + " --resume");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 5 frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("--resume: 3 frames of the folder had been drawn with other options "
+                       "(overlays), drawn again with this run's"),
+            std::string::npos)
+      << r.err;
+  for (int f = 0; f < 5; ++f) {
+    const std::string name = "frame_0000" + std::to_string(f) + ".png";
+    EXPECT_TRUE(Slurp(dir / "mixed" / name) == Slurp(dir / "fresh" / name)) << name;
+  }
+  const std::string manifest = Slurp(dir / "mixed" / "manifest.json");
+  EXPECT_NE(manifest.find("\"overlays\": \"paths,targets,trails,forces\""), std::string::npos)
+      << manifest.substr(0, 400);
+  EXPECT_NE(manifest.find("\"look\": \"fnv1a64:"), std::string::npos);
+  // The same options again: everything kept.
+  const CmdResult again = Guidesim(base + out + frames + " --resume");
+  EXPECT_NE(again.out.find("wrote 0 frames, kept 5 by --resume"), std::string::npos) << again.out;
+  EXPECT_EQ(again.err.find("drawn again"), std::string::npos) << again.err;
+}
+
+// The folder's idea of the same shot is the cache's: an edited mesh file is another shot,
+// though the scene file did not change (on main the manifest hashed the scene's bytes alone).
+TEST(Cli, AnEditedMeshMakesAnotherShot) {
+  const fs::path dir = Scratch("mesh_shot");
+  fs::copy_file(fs::path(GUIDESIM_SOURCE_DIR) / "assets" / "cube.obj", dir / "cube.obj");
+  std::string scene = Slurp(kData + "small.yaml");
+  scene.replace(scene.find("shape: {box: {size: [0.6, 0.3, 0.4]}}"), 37,
+                "shape: {mesh: {file: cube.obj, scale: 0.3}}");
+  std::ofstream(dir / "mesh.yaml") << scene;
+  const std::string render = "render " + (dir / "mesh.yaml").string() + " -o " + (dir / "out").string();
+  ASSERT_EQ(Guidesim(render).status, 0) << Guidesim(render).err;
+  std::string mesh = Slurp(dir / "cube.obj");
+  mesh.replace(mesh.find("v 0.5 0.5 0.5"), 13, "v 0.5 0.6 0.5");  // one corner moved
+  std::ofstream(dir / "cube.obj") << mesh;
+  const CmdResult r = Guidesim(render + " --resume");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.err.find("holds frames of another shot"), std::string::npos) << r.err;
+}
+
 // Ctrl-C stops after the current frame with a valid manifest; --resume then finishes.
 TEST(Cli, InterruptLeavesAValidManifest) {
   const fs::path dir = Scratch("interrupt");

@@ -20,7 +20,7 @@ Manifest ManifestOf(std::int64_t frames) {
   m.height = 720;
   m.samples = 4;
   m.frame_count = static_cast<int>(frames);
-  for (std::int64_t f = 0; f < frames; ++f) m.frames[FrameFileName(f)] = HashHex(Fnv1a64(&f, sizeof f));
+  for (std::int64_t f = 0; f < frames; ++f) m.frames[FrameFileName(f)] = {HashHex(Fnv1a64(&f, sizeof f)), HashHex(0)};
   return m;
 }
 

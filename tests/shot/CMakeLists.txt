@@ -1,1 +1,2 @@
 guidesim_test(shot_frame_source_test SOURCES frame_source_test.cpp LIBS guidesim_shot guidesim_scene)
+guidesim_test(shot_manifest_test SOURCES manifest_test.cpp LIBS guidesim_shot)
