@@ -31,7 +31,7 @@
 #include "shot/shot.h"
 #include "scene/loader.h"
 #include "sim/advice.h"
-#include "sim/flesh.h"
+#include "sim/flesh_contacts.h"
 #include "sim/mass.h"
 #include "guidesim/version.h"
 

@@ -2,6 +2,6 @@
 # FrameSnapshots and State checkpoints. zlib (its crc32) stays inside; it is already linked
 # through libpng.
 find_package(ZLIB REQUIRED)
-add_library(guidesim_cache cache.cpp snapshot_codec.cpp bytes.cpp)
+add_library(guidesim_cache cache.cpp snapshot_codec.cpp crc32.cpp)
 target_link_libraries(guidesim_cache PUBLIC guidesim_snapshot guidesim_core
   PRIVATE ZLIB::ZLIB guidesim_warnings)

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <utility>
 
-#include "cache/bytes.h"
+#include "cache/crc32.h"
 #include "cache/snapshot_codec.h"
 
 namespace guidesim {

@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "cache/bytes.h"
+#include "cache/crc32.h"
 #include "snapshot/sample_bytes.h"
 
 namespace guidesim {

@@ -66,7 +66,7 @@ struct Patch {
   double stiffness = 0;
   // The same integrals of the pressure without its damping, k delta (force - elastic_force
   // is the Hunt-Crossley damping's part), and the pair's beta (unit: s/m): the step keeps
-  // the damping from overshooting (lib/sim/flesh.cpp, LimitDamping).
+  // the damping from overshooting (lib/sim/flesh_contacts.cpp, LimitDamping).
   Vec3 elastic_force{0, 0, 0};       // on a (unit: N)
   Vec3 elastic_torque_a{0, 0, 0};    // (unit: N m)
   Vec3 elastic_torque_b{0, 0, 0};    // (unit: N m)

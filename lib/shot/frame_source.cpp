@@ -6,8 +6,7 @@
 #include "core/bytes.h"
 #include "core/regular_file.h"
 #include "sim/state_io.h"
-#include "shot/shot.h"
-#include "shot/shot_folder.h"
+#include "shot/identity.h"
 
 namespace guidesim {
 

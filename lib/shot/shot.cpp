@@ -18,6 +18,7 @@
 #include "io/video.h"
 #include "render/overlay_builder.h"
 #include "shot/frame_source.h"
+#include "shot/identity.h"
 #include "shot/manifest.h"
 #include "shot/shot_folder.h"
 #include "sim/frames.h"
@@ -61,17 +62,6 @@ ShotResult Fail(ShotExit exit, std::string error) {
 }
 
 }  // namespace
-
-CacheIdentity ShotCacheIdentity(const std::string& build_id, std::uint64_t scene_hash,
-                                const Model& model) {
-  CacheIdentity id;
-  id.build_id = build_id;
-  id.scene_hash = scene_hash;
-  id.fps = model.fps;
-  id.frame_count = model.FrameCount();
-  id.body_count = static_cast<std::int64_t>(model.bodies.size());
-  return id;
-}
 
 Status DefaultOutputFolder(const std::string& name, fs::path* dir) {
   // Defence in depth (the scene reader checks names too): out/NAME must be a folder inside

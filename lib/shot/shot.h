@@ -21,11 +21,6 @@
 
 namespace guidesim {
 
-// The identity a cache of this shot must have (build_id: the caller's, e.g. the version and
-// a hash of its binary).
-CacheIdentity ShotCacheIdentity(const std::string& build_id, std::uint64_t scene_hash,
-                                const Model& model);
-
 enum class ShotExit {
   kOk,
   kUsage,        // bad input (exit status 2): nothing was written

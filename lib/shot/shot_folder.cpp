@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "core/hash.h"
+#include "shot/identity.h"
 #include "core/regular_file.h"
 #include "guidesim/version.h"
 
@@ -107,20 +108,6 @@ void ManifestFrames::Collect(FrameWriter& writer, Manifest* manifest) {
       submitted_.erase(it);
     }
   }
-}
-
-std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model) {
-  std::uint64_t h = Fnv1a64(scene_bytes.data(), scene_bytes.size());
-  // Mesh geometry, as loaded (the files may change while the scene does not).
-  auto add_mesh = [&](const Shape& shape, auto& self) -> void {
-    if (shape.kind == ShapeKind::kMesh && shape.mesh.triangles) {
-      for (const Vec3& v : shape.mesh.triangles->vertices) h = Fnv1a64(v.data(), 3 * sizeof(double), h);
-      for (const auto& t : shape.mesh.triangles->triangles) h = Fnv1a64(t.data(), 3 * sizeof(int), h);
-    }
-    for (const ShapeChild& c : shape.children) self(c.shape, self);
-  };
-  for (const Body& b : model.bodies) add_mesh(b.shape, add_mesh);
-  return h;
 }
 
 std::string OverlayNames(const std::vector<Overlay>& overlays) {

@@ -58,10 +58,6 @@ std::string ChunkManifestName(std::int64_t first, std::int64_t last);
 // The reverse: true when `name` is a chunk manifest's name (as ChunkManifestName spells it).
 bool ParseChunkManifestName(const std::string& name, std::int64_t* first, std::int64_t* last);
 
-// "The same scene", for the caches and the output folders alike: the scene file's bytes and
-// the geometry of every mesh it reads (FNV-1a 64; an edited mesh file is another scene).
-std::uint64_t ShotSceneHash(const std::string& scene_bytes, const Model& model);
-
 // The manifest of a shot about to be rendered (no frames yet): guidesim's version, the scene's
 // hash (ShotSceneHash), the fps, the frames' size and multisampling, the frame count, and the
 // overlays' names (FrameLook's spelling).

@@ -8,7 +8,7 @@
 #include "deform/contact.h"
 #include "deform/field.h"
 #include "math/spline.h"
-#include "sim/flesh.h"
+#include "sim/flesh_contacts.h"
 #include "sim/mass.h"
 #include "sim/world.h"
 

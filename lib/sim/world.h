@@ -12,7 +12,7 @@
 #include "scene/model.h"
 #include "sim/compiled_model.h"
 #include "sim/contact_solver.h"
-#include "sim/flesh.h"
+#include "sim/flesh_contacts.h"
 #include "sim/joint_solver.h"
 #include "core/profile.h"
 #include "math/pose.h"
@@ -182,7 +182,7 @@ class World {
   // until its first Step).
   const std::vector<Contact>& contacts() const { return contacts_; }
   // The pairs of the last timestep whose flesh might touch, each with the pressure patch of
-  // its last substep (see sim/flesh.h).
+  // its last substep (see sim/flesh_contacts.h).
   const std::vector<FleshPair>& flesh_pairs() const { return flesh_.pairs(); }
 
   // What every pair in contact did during the last timestep, one entry per body pair that

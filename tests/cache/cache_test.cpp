@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "cache/bytes.h"
+#include "cache/crc32.h"
 #include "cache_test_util.h"
 #include "temp_dir.h"
 

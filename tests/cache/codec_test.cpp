@@ -5,7 +5,7 @@
 #include <cstring>
 #include <string>
 
-#include "cache/bytes.h"
+#include "cache/crc32.h"
 #include "cache/snapshot_codec.h"
 #include "cache_test_util.h"
 #include "scene/model.h"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "cache/bytes.h"
+#include "cache/crc32.h"
 #include "cache/cache.h"
 #include "cache_test_util.h"
 #include "temp_dir.h"

@@ -1,4 +1,4 @@
-// Scripts, the finite-state layer (issue 14, points 3 and 6; lib/sim/sync.cpp, lib/scene/model.h
+// Scripts, the finite-state layer (issue 14, points 3 and 6; lib/sim/scripts.cpp, lib/scene/model.h
 // Script*, docs/scene-format.md "scripts"): each event fires at the exact timestep its
 // semantics say (measured independently of the scripts: the clock, the target parameter of a
 // World without scripts, the contact flags, the body's fall), once; chains fire in order in

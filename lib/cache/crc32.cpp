@@ -1,4 +1,4 @@
-#include "cache/bytes.h"
+#include "cache/crc32.h"
 
 #include <zlib.h>
 

@@ -16,7 +16,7 @@
 // centre of pressure, at the compression the impact will reach, gravity's and the actuators'
 // push included), where the explicit force is exact (the
 // research note: e within 1.2e-3 up to omega h = 0.5); a compliant solve would not be. The
-// Hunt-Crossley damping is kept from overshooting (flesh.cpp, LimitDamping).
+// Hunt-Crossley damping is kept from overshooting (flesh_contacts.cpp, LimitDamping).
 #include <vector>
 
 #include "collision/collision.h"

@@ -1,4 +1,4 @@
-#include "sim/flesh.h"
+#include "sim/flesh_contacts.h"
 
 #include <algorithm>
 #include <cmath>
