@@ -319,7 +319,7 @@ TEST(DeformPairKinds, SmallBoxOnAPostPressesFourArcsOfTheSide) {
     const Motion ma = test::At(Vec3(0.004, L + 0.05 + kT - 0.006, 0), rot);
     const Patch patch = PairPatch(f, ma, p, Vec3::UnitY());
     const Exact e = Integrate(f, ma, post, kT / 60);
-    // The side's share, by the sideways force it alone carries off the axis.
+    // The cap's force and the four arcs' together, against the brute-force integral.
     EXPECT_LE((patch.force - e.force).norm(), 2e-3 * e.force.norm())
         << patch.force.transpose() << " vs " << e.force.transpose();
     EXPECT_NEAR(patch.depth_a, e.depth, 1e-4);
